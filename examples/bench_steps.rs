@@ -1,6 +1,7 @@
 //! A fixed workload for instruction counts (repeatable where wall time is not):
 //! 5 000 steps of the thesis's transient (60 → 80 mmHg ramp, Δt = 5·10⁻⁴ s, 10 elements)
-//! from the steady state, library only. Prints a checksum of the flows. Optional
+//! from the steady state, library only (outputs are not evaluated: the FMU does that in
+//! fmi2GetReal, not in fmi2DoStep). Prints a checksum of the inlet flows. Optional
 //! arguments: the number of elements and of steps (the cost against the vessel's size).
 //!
 //! ```sh
@@ -31,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = k as f64 * scenario::DT;
         let (a, rate) = scenario::start_and_rate(t, scenario::DT);
         v.step(scenario::DT, &a, &rate)?;
-        checksum += v.outputs().q_in;
+        checksum += v.state().q[0];
     }
     println!(
         "{} wall, {elements} elements, {steps} steps, sum of q_in = {checksum:.12e} cm³/s",

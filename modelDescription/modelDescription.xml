@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SelfRegulatedVessel" guid="{0092f8c2-af40-7493-b979-f58f7cc16103}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SelfRegulatedVessel" guid="{f7d4de48-4a6f-9643-441d-6f1b54be53f1}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SelfRegulatedVessel" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -399,6 +399,15 @@
     </ScalarVariable>
     <ScalarVariable name="n_parallel" valueReference="111" description="Identical vessels in parallel (a vascular bed): port flows, volume, compliance n times one vessel&apos;s, resistance 1/n; the Windkessel stands for the whole bed" causality="parameter" variability="fixed" initial="exact">
       <Real min="1" max="1e10" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="n_detached" valueReference="112" description="Attached fraction n_det below which the contractile lattice counts as detached: reassembly weight exp(-n_AMp/n_det); 0 = no reassembly (the thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_lattice" valueReference="113" description="Time constant of the detached lattice&apos;s return to the rest sliding 1e-3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="10000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="gauss_points" valueReference="114" description="Gauss-Legendre points across the wall (0 = composite Simpson with simpson_segments, the thesis&apos;s rule)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="64" start="4"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

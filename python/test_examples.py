@@ -56,3 +56,16 @@ def test_closed_loop_conserves_the_blood_volume():
     p_a = res["p_a"][last] / closed_loop.MMHG
     assert 50.0 < p_a.min() < p_a.max() < 120.0, (p_a.min(), p_a.max())
     assert np.all(res["d_inner_mean"] * 1e6 < 200.0)  # active: far below passive ~290 um
+
+
+def test_washout_is_reversible_through_the_fmu():
+    """Issue 10 through fmpy's FMU2Slave: at 100 mmHg, 20 s calcium-free then 40 s with
+    calcium, twice: the diameter returns to control within 1 % each time, and the vessel
+    was dilated to the passive diameter in between (more than 1.5 × control)."""
+    import washout
+    from fmpy import extract
+
+    unzipped = extract(str(washout.FMU))
+    control, after, trace = washout.cycles(washout.FMU, unzipped, 100, n=2)
+    assert all(abs(d / control - 1.0) < 0.01 for d in after), (control, after)
+    assert max(d for _, d in trace) > 1.5 * control

@@ -18,6 +18,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 FMU = ROOT / "target" / "fmu" / "SelfRegulatedVessel.fmu"
+FMU3 = ROOT / "target" / "fmu" / "fmi3" / "SelfRegulatedVessel.fmu"
 REQUIRED = set(filter(None, os.environ.get("FMU_REQUIRE_PLATFORMS", "").split(",")))
 BINARIES = {"linux64": "so", "win64": "dll", "darwin64": "dylib"}
 CPU = {0x01000007: "x86_64", 0x0100000C: "arm64"}
@@ -42,11 +43,11 @@ def binary(platform):
         return z.read(name)
 
 
-def exports(path, *args):
+def exports(path, *args, prefix="fmi2"):
     out = subprocess.run([tool("llvm-nm", "llvm-nm-14"), "--defined-only", "-g", *args, path],
                          capture_output=True, text=True, check=True).stdout
     names = {line.split()[-1] for line in out.splitlines() if line.strip()}
-    return {n.lstrip("_") for n in names if n.lstrip("_").startswith("fmi2")}
+    return {n.lstrip("_") for n in names if n.lstrip("_").startswith(prefix)}
 
 
 def linux_exports(tmp_path):
@@ -128,6 +129,24 @@ def test_the_macos_dylib_is_universal_with_the_linux_exports(tmp_path):
         path = tmp_path / f"{arch}.dylib"
         path.write_bytes(macho)
         assert exports(path) == want, arch
+
+
+def test_the_fmi3_fmu_carries_the_macos_slices_apart_with_the_fmi3_exports(tmp_path):
+    """FMI 3.0 has no universal binary: binaries/x86_64-darwin and aarch64-darwin are the
+    slices of the FMI 2.0 FMU's universal dylib, byte for byte, and export every fmi3*
+    function the Linux binary does."""
+    thin = slices(binary("darwin64"))
+    so = tmp_path / "linux.so"
+    so.write_bytes(binary("linux64"))
+    want = exports(so, "-D", prefix="fmi3")
+    assert len(want) == 75, want
+    with zipfile.ZipFile(FMU3) as z:
+        for arch, folder in [("x86_64", "x86_64-darwin"), ("arm64", "aarch64-darwin")]:
+            data = z.read(f"binaries/{folder}/SelfRegulatedVessel.dylib")
+            assert data == thin[arch], folder
+            path = tmp_path / f"{folder}.dylib"
+            path.write_bytes(data)
+            assert exports(path, prefix="fmi3") == want, folder
 
 
 def test_the_macos_slices_link_only_libsystem_with_rpath_name_and_minimum_os():

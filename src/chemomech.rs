@@ -69,7 +69,19 @@ pub struct ChemoParams {
     pub n_amp_max: f64,
     /// Treatment of ū_mech (eq 4.10). Default [`MechSliding::Off`].
     pub mech_sliding: MechSliding,
+    /// n_det, the attached fraction below which the contractile lattice counts as
+    /// detached: the reassembly weight is exp(−n_AMp/n_det) [-]; 0 = no reassembly
+    /// (the thesis). Reconstruction (card §7a): 0.01.
+    pub n_detached: f64,
+    /// τ_lat, time constant of the lattice's return to the rest sliding ū_rest = 10⁻³
+    /// while detached [s]. Reconstruction (card §7a): 1 s.
+    pub tau_lattice: f64,
 }
+
+/// The rest sliding ū_rest of the relaxed contractile lattice: the thesis's initial
+/// value (ch. 4.2.2), the steady ū of a wall without active stress, and the value the
+/// detached lattice reassembles at (card §7a).
+pub const U_REST: f64 = 1e-3;
 
 impl Default for ChemoParams {
     fn default() -> Self {
@@ -88,6 +100,8 @@ impl Default for ChemoParams {
             beta: 1.616e4,
             n_amp_max: 0.55,
             mech_sliding: MechSliding::Off,
+            n_detached: 0.01,
+            tau_lattice: 1.0,
         }
     }
 }
@@ -117,6 +131,10 @@ impl ChemoParams {
     pub const N_CU: Range = Range::new(1.0, 100.0, "contractile units in series");
     /// β [(dyn·s)⁻¹] (1.616·10⁴).
     pub const BETA: Range = Range::new(1.0, 1e8, "sliding rate constants");
+    /// n_det [-]: 0 (off) to the largest attached fraction.
+    pub const N_DETACHED: Range = Range::new(0.0, 1.0, "attached fraction; 0 = off");
+    /// τ_lat [s]: 1 ms to about 3 h.
+    pub const TAU_LATTICE: Range = Range::new(1e-3, 1e4, "1 ms to about 3 h");
 
     /// Checks every parameter against its range; the error names the parameter by its
     /// path in [`crate::params::Params`] (`chemo.beta`, `chemo.s_f0`, …). The ranges of
@@ -140,6 +158,8 @@ impl ChemoParams {
             ("chemo.n_cu", self.n_cu, Self::N_CU),
             ("chemo.beta", self.beta, Self::BETA),
             ("chemo.n_amp_max", self.n_amp_max, Range::FRACTION),
+            ("chemo.n_detached", self.n_detached, Self::N_DETACHED),
+            ("chemo.tau_lattice", self.tau_lattice, Self::TAU_LATTICE),
         ];
         for (name, v, range) in checks {
             range.check(name, v)?;
@@ -150,6 +170,16 @@ impl ChemoParams {
     /// Gaussian width of eq 4.2 in units of ū: s_f0 / L_m.
     pub fn overlap_width(&self) -> f64 {
         self.s_f0 / self.l_m
+    }
+
+    /// Rate [1/s] at which the detached lattice returns to [`U_REST`] (card §7a):
+    /// exp(−n_AMp/n_det)/τ_lat, 0 without reassembly.
+    pub fn reassembly_rate(&self, n_amp: f64) -> f64 {
+        if self.n_detached > 0.0 {
+            (-n_amp / self.n_detached).exp() / self.tau_lattice
+        } else {
+            0.0
+        }
     }
 
     /// dū_mech/dλθ: 1/(2 N_CU) with eq 4.10, 0 when off.
@@ -214,25 +244,26 @@ pub fn overlap(p: &ChemoParams, u: f64) -> f64 {
     (-(u - p.u_opt).powi(2) / (2.0 * w * w)).exp()
 }
 
-/// dL̄0/dū.
-pub fn d_overlap(p: &ChemoParams, u: f64) -> f64 {
-    let w = p.overlap_width();
-    -(u - p.u_opt) / (w * w) * overlap(p, u)
-}
-
-/// Series stiffness of eqs 4.3-4.4, K = L̄0 k_tCB k_pSE / (2 (L̄0 k_tCB + N_CU k_pSE))
-/// [dyn/cm], so that F_a = L_SMC (λθ − 1 − 2 N_CU ū) K. Returns (K, dK/dū).
-pub fn series_stiffness(p: &ChemoParams, u: f64, inp: &ActiveInputs) -> (f64, f64) {
-    let a = overlap(p, u) * k_tcb(p, inp.n_amp);
+/// Series stiffness of eqs 4.3-4.4 from the overlap L̄0 and dlnL̄0/dū: (K, dK/dū).
+fn series_of(p: &ChemoParams, l0: f64, dln: f64, inp: &ActiveInputs) -> (f64, f64) {
+    let a = l0 * k_tcb(p, inp.n_amp);
     let b = inp.k_pse;
     if a <= 0.0 || b <= 0.0 {
         return (0.0, 0.0);
     }
     let den = a + p.n_cu * b;
-    let k = a * b / (2.0 * den);
     // dK/da = b N b / (2 den²); da/dū = a · dlnL̄0/dū
-    let da = d_overlap(p, u) * k_tcb(p, inp.n_amp);
-    (k, p.n_cu * b * b / (2.0 * den * den) * da)
+    (
+        a * b / (2.0 * den),
+        p.n_cu * b * b / (2.0 * den * den) * dln * a,
+    )
+}
+
+/// Series stiffness of eqs 4.3-4.4, K = L̄0 k_tCB k_pSE / (2 (L̄0 k_tCB + N_CU k_pSE))
+/// [dyn/cm], so that F_a = L_SMC (λθ − 1 − 2 N_CU ū) K. Returns (K, dK/dū).
+pub fn series_stiffness(p: &ChemoParams, u: f64, inp: &ActiveInputs) -> (f64, f64) {
+    let w = p.overlap_width();
+    series_of(p, overlap(p, u), -(u - p.u_opt) / (w * w), inp)
 }
 
 /// Elastic elongation of the CBs and pSE, normalised by L_SMC: λθ − 1 − 2 N_CU ū
@@ -241,38 +272,95 @@ pub fn elastic_strain(p: &ChemoParams, lambda: f64, u: f64) -> f64 {
     lambda - 1.0 - 2.0 * p.n_cu * u
 }
 
-/// Eq 4.4 (with 4.3, 4.6): active force per contractile fibre F_a [dyn].
-pub fn active_force(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
-    p.l_smc * elastic_strain(p, lambda, u) * series_stiffness(p, u, inp).0
+/// Eq 4.5 from the overlap L̄0: F_c = L̄0 (L_m/δ_m) n_AMp k_AMp u_ps [dyn].
+fn cycling_of(p: &ChemoParams, l0: f64, inp: &ActiveInputs) -> f64 {
+    l0 * p.l_m * p.k_amp_over_delta_m * inp.n_amp * p.u_ps
 }
 
 /// Eq 4.5: cycling (power-stroke) driving force F_c = L̄0 (L_m/δ_m) n_AMp k_AMp u_ps [dyn].
 pub fn cycling_force(p: &ChemoParams, u: f64, inp: &ActiveInputs) -> f64 {
-    overlap(p, u) * p.l_m * p.k_amp_over_delta_m * inp.n_amp * p.u_ps
+    cycling_of(p, overlap(p, u), inp)
 }
 
-/// Eq 4.7: active first Piola-Kirchhoff stress P_a = N_CF F_a [dyn/cm²].
-pub fn active_pk1(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
-    p.n_cf * active_force(p, lambda, u, inp)
+/// The chemo-mechanics at one (λθ, ū), from one evaluation of the overlap (eq 4.2):
+/// what the stress, the sliding residual and their partials are made of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActivePoint {
+    /// λθ [-].
+    pub lambda: f64,
+    /// Series stiffness K and dK/dū (eqs 4.3-4.4) [dyn/cm].
+    pub k: f64,
+    pub dk: f64,
+    /// Elastic strain λθ − 1 − 2 N_CU ū (eq 4.6).
+    pub e: f64,
+    /// Cycling force F_c and dF_c/dū (eq 4.5) [dyn].
+    pub fc: f64,
+    pub dfc: f64,
+}
+
+impl ActivePoint {
+    pub fn new(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> Self {
+        let w = p.overlap_width();
+        let l0 = overlap(p, u);
+        let dln = -(u - p.u_opt) / (w * w); // dlnL̄0/dū
+        let (k, dk) = series_of(p, l0, dln, inp);
+        let fc = cycling_of(p, l0, inp);
+        ActivePoint {
+            lambda,
+            k,
+            dk,
+            e: elastic_strain(p, lambda, u),
+            fc,
+            dfc: dln * fc,
+        }
+    }
+
+    /// Eq 4.4 (with 4.3, 4.6): F_a = L_SMC (λθ − 1 − 2 N_CU ū) K [dyn].
+    pub fn fa(&self, p: &ChemoParams) -> f64 {
+        p.l_smc * self.e * self.k
+    }
+
+    /// Eqs 4.7, 4.13: σθ_a = λθ N_CF F_a [dyn/cm²].
+    pub fn sigma(&self, p: &ChemoParams) -> f64 {
+        self.lambda * p.n_cf * self.fa(p)
+    }
+
+    /// ∂σθ_a/∂λθ at frozen ū (σθ_a = λ(λ − 1 − 2Nū) L_SMC K N_CF).
+    pub fn dsigma_dlambda(&self, p: &ChemoParams) -> f64 {
+        p.n_cf * p.l_smc * self.k * (self.e + self.lambda)
+    }
+
+    /// ∂σθ_a/∂ū at frozen λθ.
+    pub fn dsigma_du(&self, p: &ChemoParams) -> f64 {
+        p.n_cf * p.l_smc * self.lambda * (self.e * self.dk - 2.0 * p.n_cu * self.k)
+    }
+
+    /// H = F_a − F_c and its partials (∂H/∂λθ, ∂H/∂ū) [dyn].
+    pub fn imbalance(&self, p: &ChemoParams) -> (f64, f64, f64) {
+        let h_u = p.l_smc * (self.e * self.dk - 2.0 * p.n_cu * self.k) - self.dfc;
+        (self.fa(p) - self.fc, p.l_smc * self.k, h_u)
+    }
+}
+
+/// Eq 4.4 (with 4.3, 4.6): active force per contractile fibre F_a [dyn].
+pub fn active_force(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
+    ActivePoint::new(p, lambda, u, inp).fa(p)
 }
 
 /// Eq 4.13: active circumferential Cauchy stress σθ_a = λθ P_a [dyn/cm²], the term
 /// added to λθ ∂Ψ/∂λθ at every point of the wall integral (4.14).
 pub fn active_cauchy(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
-    lambda * active_pk1(p, lambda, u, inp)
+    ActivePoint::new(p, lambda, u, inp).sigma(p)
 }
 
-/// ∂σθ_a/∂λθ at frozen ū [dyn/cm²] (exact: σθ_a = λ(λ − 1 − 2Nū) L_SMC K N_CF).
+/// ∂σθ_a/∂λθ at frozen ū [dyn/cm²].
 pub fn d_active_cauchy_dlambda(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
-    let (k, _) = series_stiffness(p, u, inp);
-    p.n_cf * p.l_smc * k * (2.0 * lambda - 1.0 - 2.0 * p.n_cu * u)
+    ActivePoint::new(p, lambda, u, inp).dsigma_dlambda(p)
 }
 
 /// ∂σθ_a/∂ū at frozen λθ [dyn/cm²].
 pub fn d_active_cauchy_du(p: &ChemoParams, lambda: f64, u: f64, inp: &ActiveInputs) -> f64 {
-    let (k, dk) = series_stiffness(p, u, inp);
-    let e = elastic_strain(p, lambda, u);
-    p.n_cf * p.l_smc * lambda * (e * dk - 2.0 * p.n_cu * k)
+    ActivePoint::new(p, lambda, u, inp).dsigma_du(p)
 }
 
 /// H = F_a − F_c and its partials (∂H/∂λθ, ∂H/∂ū) [dyn].
@@ -282,15 +370,7 @@ pub fn force_imbalance(
     u: f64,
     inp: &ActiveInputs,
 ) -> (f64, f64, f64) {
-    let (k, dk) = series_stiffness(p, u, inp);
-    let e = elastic_strain(p, lambda, u);
-    let fa = p.l_smc * e * k;
-    let fc = cycling_force(p, u, inp);
-    let w = p.overlap_width();
-    let dfc = -(u - p.u_opt) / (w * w) * fc;
-    let h_l = p.l_smc * k;
-    let h_u = p.l_smc * (e * dk - 2.0 * p.n_cu * k) - dfc;
-    (fa - fc, h_l, h_u)
+    ActivePoint::new(p, lambda, u, inp).imbalance(p)
 }
 
 /// Sliding state carried between time steps: total ū and the mid-wall λθ it was
@@ -303,8 +383,10 @@ pub struct SlidingState {
     pub lambda: f64,
 }
 
-/// Backward-Euler residual of eqs 4.18-4.21 (β kept, as in 4.18):
-/// r = ū − ū_old − Δt β (F_a(λ, ū) − F_c(ū)) − m (λ − λ_old), m = [`ChemoParams::mech_rate`].
+/// Backward-Euler residual of eqs 4.18-4.21 (β kept, as in 4.18) with the detached
+/// lattice's reassembly (card §7a):
+/// r = ū − ū_old − Δt β (F_a(λ, ū) − F_c(ū)) − m (λ − λ_old) − Δt ρ(n_AMp) (ū_rest − ū),
+/// m = [`ChemoParams::mech_rate`], ρ = [`ChemoParams::reassembly_rate`].
 /// Returns (r, ∂r/∂λθ, ∂r/∂ū). Solve r = 0 together with the wall equation P(A, ū) = P.
 pub fn sliding_residual(
     p: &ChemoParams,
@@ -314,88 +396,151 @@ pub fn sliding_residual(
     u: f64,
     inp: &ActiveInputs,
 ) -> (f64, f64, f64) {
-    let (h, h_l, h_u) = force_imbalance(p, lambda, u, inp);
+    let relax = dt * p.reassembly_rate(inp.n_amp);
+    residual_of(p, old, dt, relax, u, &ActivePoint::new(p, lambda, u, inp))
+}
+
+/// [`sliding_residual`] at the evaluated point `at` (of sliding `u`), with
+/// `relax` = Δt ρ(n_AMp).
+fn residual_of(
+    p: &ChemoParams,
+    old: &SlidingState,
+    dt: f64,
+    relax: f64,
+    u: f64,
+    at: &ActivePoint,
+) -> (f64, f64, f64) {
+    let (h, h_l, h_u) = at.imbalance(p);
     let m = p.mech_rate();
     let s = dt * p.beta;
     (
-        u - old.u - s * h - m * (lambda - old.lambda),
+        u - old.u - s * h - m * (at.lambda - old.lambda) - relax * (U_REST - u),
         -s * h_l - m,
-        1.0 - s * h_u,
+        1.0 - s * h_u + relax,
     )
 }
 
+/// The backward-Euler sliding of one step at a given λθ: ū, the chemo-mechanics at the
+/// last evaluated point (at most 10⁻⁹ away from (λθ, ū): a step that small is taken
+/// without evaluating again) and the residual's partials (∂r/∂λθ, ∂r/∂ū) there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingSolution {
+    pub lambda: f64,
+    pub u: f64,
+    pub at: ActivePoint,
+    /// The ū of `at`.
+    pub u_at: f64,
+    pub r_lambda: f64,
+    pub r_u: f64,
+}
+
+impl SlidingSolution {
+    /// dσθ_a/dλθ along ū(λθ) minus the frozen-ū slope: −∂σ/∂ū · (∂r/∂λ)/(∂r/∂ū).
+    pub fn tangent_change(&self, p: &ChemoParams) -> f64 {
+        -self.at.dsigma_du(p) * self.r_lambda / self.r_u
+    }
+
+    /// (σθ_a, dσθ_a/dλθ) along the backward-Euler solution (consistent tangent; → the
+    /// frozen-ū derivative as Δt → 0 with ū_mech off).
+    pub fn stress(&self, p: &ChemoParams) -> (f64, f64) {
+        // σθ_a at (λθ, ū) to first order from the evaluated point (exact when it is there)
+        let at = &self.at;
+        let sigma = at.sigma(p)
+            + at.dsigma_du(p) * (self.u - self.u_at)
+            + at.dsigma_dlambda(p) * (self.lambda - at.lambda);
+        (sigma, at.dsigma_dlambda(p) + self.tangent_change(p))
+    }
+}
+
 /// Solves the backward-Euler sliding update r(ū) = 0 at a given λθ (Newton with
-/// backtracking; for nested use inside the wall's Newton on A). Returns ū.
-pub fn solve_sliding_be(
+/// backtracking; for nested use inside the wall's Newton on A). One chemo-mechanical
+/// evaluation per trial ū.
+pub fn solve_sliding(
     p: &ChemoParams,
     old: &SlidingState,
     dt: f64,
     lambda: f64,
     inp: &ActiveInputs,
-) -> Result<f64, String> {
+) -> Result<SlidingSolution, String> {
+    solve_sliding_at(p, old, dt, dt * p.reassembly_rate(inp.n_amp), lambda, inp)
+}
+
+/// [`solve_sliding`] with `relax` = Δt ρ(n_AMp) given (it depends on the inputs only).
+fn solve_sliding_at(
+    p: &ChemoParams,
+    old: &SlidingState,
+    dt: f64,
+    relax: f64,
+    lambda: f64,
+    inp: &ActiveInputs,
+) -> Result<SlidingSolution, String> {
+    let eval = |u: f64| {
+        let at = ActivePoint::new(p, lambda, u, inp);
+        (residual_of(p, old, dt, relax, u, &at), at)
+    };
     let mut u = old.u;
-    let mut r = sliding_residual(p, old, dt, lambda, u, inp);
+    let (mut r, mut at) = eval(u);
+    let done = |u: f64, u_at: f64, r: (f64, f64, f64), at: ActivePoint| SlidingSolution {
+        lambda,
+        u,
+        at,
+        u_at,
+        r_lambda: r.1,
+        r_u: r.2,
+    };
     for _ in 0..100 {
         if r.0.abs() <= 1e-14 * (1.0 + u.abs()) {
-            return Ok(u);
+            return Ok(done(u, u, r, at));
         }
         let du = -r.0 / r.2;
         if !du.is_finite() {
             break;
+        }
+        // a step this small lands within rounding of the root (the residual after it is
+        // ½ r_ūū dū² ≈ 10⁻¹⁸): take it without evaluating again; the partials are those
+        // at ū, 10⁻⁹ away
+        if du.abs() <= 1e-9 * (1.0 + u.abs()) {
+            return Ok(done(u + du, u, r, at));
         }
         // backtracking: halve the step until the residual falls, at most 21 times
         // (a ≥ 2⁻²⁰ ≈ 10⁻⁶), then take the last trial
         let mut a = 1.0;
         for halvings in 0..=20 {
             let un = u + a * du;
-            let rn = sliding_residual(p, old, dt, lambda, un, inp);
+            let (rn, atn) = eval(un);
             if rn.0.abs() < r.0.abs() || halvings == 20 {
-                u = un;
-                r = rn;
+                (u, r, at) = (un, rn, atn);
                 break;
             }
             a *= 0.5;
         }
         if (a * du).abs() <= 1e-15 * (1.0 + u.abs()) {
-            return Ok(u);
+            return Ok(done(u, u, r, at));
         }
     }
     if r.0.abs() <= 1e-10 {
-        Ok(u)
+        Ok(done(u, u, r, at))
     } else {
         Err(format!(
-            "solve_sliding_be: no convergence (residual {:e})",
+            "solve_sliding: no convergence (residual {:e})",
             r.0
         ))
     }
 }
 
-/// Total derivative of σθ_a along the backward-Euler solution ū(λθ) of
-/// [`solve_sliding_be`]: ∂σ/∂λ + ∂σ/∂ū · dū/dλ, dū/dλ = −(∂r/∂λ)/(∂r/∂ū) (consistent
-/// tangent for a nested Newton on A; → the frozen-ū derivative as Δt → 0 with ū_mech off).
-pub fn be_tangent(
-    p: &ChemoParams,
-    old: &SlidingState,
-    dt: f64,
-    lambda: f64,
-    u: f64,
-    inp: &ActiveInputs,
-) -> f64 {
-    let (_, r_l, r_u) = sliding_residual(p, old, dt, lambda, u, inp);
-    d_active_cauchy_dlambda(p, lambda, u, inp) - d_active_cauchy_du(p, lambda, u, inp) * r_l / r_u
-}
-
-/// Steady state at a given ū (F_a = F_c): the mid-wall stretch
-/// λ*(ū) = 1 + 2 N_CU ū + F_c/(L_SMC K) and σθ_a* = λ* N_CF F_c(ū).
+/// Steady state at a given ū, where the sliding rate of [`sliding_residual`] vanishes:
+/// β (F_a − F_c) + ρ (ū_rest − ū) = 0, so F_a = F_c − ρ (ū_rest − ū)/β (F_a = F_c of the
+/// thesis wherever cross-bridges are attached: ρ < 10⁻¹² s⁻¹ at n_AMp ≥ 0.28, card §7a);
+/// the mid-wall stretch λ*(ū) = 1 + 2 N_CU ū + F_a/(L_SMC K) and σθ_a* = λ* N_CF F_a.
 /// None if there is no active stress (K = 0).
 pub fn steady_at_sliding(p: &ChemoParams, u: f64, inp: &ActiveInputs) -> Option<(f64, f64)> {
     let (k, _) = series_stiffness(p, u, inp);
     if k <= 0.0 {
         return None;
     }
-    let fc = cycling_force(p, u, inp);
-    let lambda = 1.0 + 2.0 * p.n_cu * u + fc / (p.l_smc * k);
-    Some((lambda, lambda * p.n_cf * fc))
+    let fa = cycling_force(p, u, inp) - p.reassembly_rate(inp.n_amp) * (U_REST - u) / p.beta;
+    let lambda = 1.0 + 2.0 * p.n_cu * u + fa / (p.l_smc * k);
+    Some((lambda, lambda * p.n_cf * fa))
 }
 
 /// Steady active state of a node.
@@ -579,31 +724,56 @@ impl ActiveStress for FrozenActive {
 /// Active stress of one node during a time step, for the wall's Newton on A (nested
 /// solve): at each trial λθ the sliding is the backward-Euler solution ū(λθ), and the
 /// slope is the consistent tangent. Implement the wall's `ActiveStress` with
-/// [`BeActive::stress`]; after convergence store `SlidingState { u: sliding(λ), lambda: λ }`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// [`BeActive::stress`]; after convergence [`BeActive::solution`] at the final λθ gives ū
+/// (from the last trial's solve, not a second one).
+#[derive(Debug)]
 pub struct BeActive {
     pub params: ChemoParams,
     pub inputs: ActiveInputs,
     pub old: SlidingState,
     pub dt: f64,
+    /// Δt ρ(n_AMp), the same at every trial.
+    relax: f64,
+    /// The last trial λθ and its solution (the wall's last evaluation is its answer).
+    last: std::cell::RefCell<Option<(f64, Result<SlidingSolution, String>)>>,
 }
 
 impl BeActive {
-    /// ū after the step at mid-wall stretch λθ (NaN if the update fails).
-    pub fn sliding(&self, lambda: f64) -> f64 {
-        solve_sliding_be(&self.params, &self.old, self.dt, lambda, &self.inputs).unwrap_or(f64::NAN)
+    pub fn new(params: ChemoParams, inputs: ActiveInputs, old: SlidingState, dt: f64) -> Self {
+        BeActive {
+            params,
+            inputs,
+            old,
+            dt,
+            relax: dt * params.reassembly_rate(inputs.n_amp),
+            last: std::cell::RefCell::new(None),
+        }
     }
-    /// (σθ_a, dσθ_a/dλθ) along the backward-Euler solution.
+    /// The sliding solution at mid-wall stretch λθ.
+    pub fn solution(&self, lambda: f64) -> Result<SlidingSolution, String> {
+        let mut last = self.last.borrow_mut();
+        match &*last {
+            Some((l, s)) if *l == lambda => s.clone(),
+            // a stretch within 10⁻⁹ of the last trial (the wall's accepted Newton step,
+            // `wall::Wall::accepted`): one Newton step of r(ū) = 0 from its solution,
+            // dū = −(∂r/∂λ)/(∂r/∂ū) Δλ, leaves a residual of order Δλ², below rounding
+            Some((l, Ok(s))) if (lambda - l).abs() <= 1e-9 * l.abs() => Ok(SlidingSolution {
+                lambda,
+                u: s.u - s.r_lambda / s.r_u * (lambda - l),
+                ..*s
+            }),
+            _ => {
+                let (p, inp) = (&self.params, &self.inputs);
+                let s = solve_sliding_at(p, &self.old, self.dt, self.relax, lambda, inp);
+                *last = Some((lambda, s.clone()));
+                s
+            }
+        }
+    }
+    /// (σθ_a, dσθ_a/dλθ) along the backward-Euler solution (NaN if the update fails).
     pub fn stress(&self, lambda: f64) -> (f64, f64) {
-        self.stress_at(lambda, self.sliding(lambda))
-    }
-    /// The same, given the solved ū at λθ (no second sliding solve).
-    pub fn stress_at(&self, lambda: f64, u: f64) -> (f64, f64) {
-        let p = &self.params;
-        (
-            active_cauchy(p, lambda, u, &self.inputs),
-            be_tangent(p, &self.old, self.dt, lambda, u, &self.inputs),
-        )
+        self.solution(lambda)
+            .map_or((f64::NAN, f64::NAN), |s| s.stress(&self.params))
     }
 }
 
@@ -841,21 +1011,21 @@ mod tests {
         };
         // residual is zero at the returned ū
         for &dt in &[1e-4, 1e-2, 1.0] {
-            let u = solve_sliding_be(&p, &old, dt, 1.03, &i).unwrap();
+            let u = solve_sliding(&p, &old, dt, 1.03, &i).unwrap().u;
             let r = sliding_residual(&p, &old, dt, 1.03, u, &i).0;
             assert!(r.abs() < 1e-13, "dt {dt} r {r}");
             // consistent tangent vs finite difference of σ(λ, ū_BE(λ))
             let h = 1e-6;
             let s = |l: f64| {
-                let u = solve_sliding_be(&p, &old, dt, l, &i).unwrap();
+                let u = solve_sliding(&p, &old, dt, l, &i).unwrap().u;
                 active_cauchy(&p, l, u, &i)
             };
             let fd = (s(1.03 + h) - s(1.03 - h)) / (2.0 * h);
-            let an = be_tangent(&p, &old, dt, 1.03, u, &i);
+            let an = solve_sliding(&p, &old, dt, 1.03, &i).unwrap().stress(&p).1;
             assert!((fd - an).abs() <= 1e-5 * an.abs(), "dt {dt}: {fd} vs {an}");
         }
         // very long step → quasi-steady F_a ≈ F_c
-        let u = solve_sliding_be(&p, &old, 1e6, 1.03, &i).unwrap();
+        let u = solve_sliding(&p, &old, 1e6, 1.03, &i).unwrap().u;
         let (h, _, _) = force_imbalance(&p, 1.03, u, &i);
         assert!(h.abs() < 1e-6 * cycling_force(&p, u, &i));
         // dt = 0 and eq 4.10: ū jumps by Δλ/(2N) exactly
@@ -863,18 +1033,19 @@ mod tests {
             mech_sliding: MechSliding::Eq4_10,
             ..p
         };
-        let u = solve_sliding_be(&q, &old, 0.0, 1.05, &i).unwrap();
+        let u = solve_sliding(&q, &old, 0.0, 1.05, &i).unwrap().u;
         assert!((u - 0.03 / 2.0).abs() < 1e-14);
-        let u = solve_sliding_be(&p, &old, 0.0, 1.05, &i).unwrap();
+        let u = solve_sliding(&p, &old, 0.0, 1.05, &i).unwrap().u;
         assert_eq!(u, 0.0);
         // adapters agree with the free functions
-        let be = BeActive {
-            params: p,
-            inputs: i,
-            old,
-            dt: 1e-3,
-        };
-        let u = be.sliding(1.03);
+        let be = BeActive::new(p, i, old, 1e-3);
+        let u = be.solution(1.03).unwrap().u;
+        // the second call at the same stretch is the first's answer
+        assert_eq!(be.solution(1.03), be.solution(1.03));
+        assert_eq!(
+            be.solution(1.03).unwrap().u,
+            solve_sliding(&p, &old, 1e-3, 1.03, &i).unwrap().u
+        );
         assert_eq!(be.stress(1.03).0, active_cauchy(&p, 1.03, u, &i));
         let fr = FrozenActive {
             params: p,

@@ -1,4 +1,5 @@
-//! Self-regulated (myogenic) cerebral artery as an FMI 2.0 Co-Simulation FMU.
+//! Self-regulated (myogenic) cerebral artery as FMI 2.0 and FMI 3.0 Co-Simulation FMUs
+//! (one binary exports both APIs).
 //!
 //! Physics modules are pure Rust (no FFI); `fmi` is the only module with C ABI code.
 //! Internal units are CGS (cm, g, s, dyn/cm², poise) as in the thesis; the FMI
@@ -11,6 +12,7 @@ pub mod fmi;
 pub mod model_description;
 pub mod params;
 pub mod presets;
+pub mod quadrature;
 pub mod scenario;
 pub mod signalling;
 pub mod tridiag;

@@ -7,6 +7,8 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use std::sync::OnceLock;
 
+pub mod fmi3;
+
 pub const MODEL_IDENTIFIER: &str = "SelfRegulatedVessel";
 /// Log categories declared and honoured by `fmi2SetDebugLogging`.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
@@ -119,6 +121,39 @@ pub fn write_units(w: &mut W, units: &[Unit], unit_tag: &str, base_tag: &str, di
     }
 }
 
+/// A variable's start value as XML text (None for outputs).
+fn start_text(v: &Variable) -> Option<String> {
+    v.start().map(|s| match v.kind {
+        Kind::Real => real(s),
+        Kind::Integer => format!("{}", s as i64),
+        Kind::Boolean => (if s != 0.0 { "true" } else { "false" }).to_string(),
+    })
+}
+
+/// unit, displayUnit, min, max and start of a variable (the type element's attributes in
+/// FMI 2.0, the variable element's in FMI 3.0).
+fn type_attributes(v: &Variable, start: &Option<String>) -> Vec<(&'static str, String)> {
+    let mut attrs = Vec::new();
+    if let Some(u) = v.unit {
+        attrs.push(("unit", u.si_name().to_string()));
+        if let Some(d) = u.display_unit() {
+            attrs.push(("displayUnit", d.to_string()));
+        }
+    }
+    if let Some((lo, hi)) = v.si_range() {
+        let (lo, hi) = match v.kind {
+            Kind::Integer => (format!("{}", lo as i64), format!("{}", hi as i64)),
+            _ => (bound(lo), bound(hi)),
+        };
+        attrs.push(("min", lo));
+        attrs.push(("max", hi));
+    }
+    if let Some(s) = start {
+        attrs.push(("start", s.clone()));
+    }
+    attrs
+}
+
 fn scalar_variable(w: &mut W, vr: usize, v: &Variable) {
     let vr = vr.to_string();
     let mut attrs = vec![
@@ -134,29 +169,8 @@ fn scalar_variable(w: &mut W, vr: usize, v: &Variable) {
         Role::Input { .. } => {}
     }
     start(w, "ScalarVariable", &attrs);
-    let start_text = v.start().map(|s| match v.kind {
-        Kind::Real => real(s),
-        Kind::Integer => format!("{}", s as i64),
-        Kind::Boolean => (if s != 0.0 { "true" } else { "false" }).to_string(),
-    });
-    let mut type_attrs: Vec<(&str, &str)> = Vec::new();
-    if let Some(u) = v.unit {
-        type_attrs.push(("unit", u.si_name()));
-        if let Some(d) = u.display_unit() {
-            type_attrs.push(("displayUnit", d));
-        }
-    }
-    let range = v.si_range().map(|(lo, hi)| match v.kind {
-        Kind::Integer => (format!("{}", lo as i64), format!("{}", hi as i64)),
-        _ => (bound(lo), bound(hi)),
-    });
-    if let Some((lo, hi)) = &range {
-        type_attrs.push(("min", lo));
-        type_attrs.push(("max", hi));
-    }
-    if let Some(s) = &start_text {
-        type_attrs.push(("start", s));
-    }
+    let typed = type_attributes(v, &start_text(v));
+    let type_attrs: Vec<(&str, &str)> = typed.iter().map(|(k, x)| (*k, x.as_str())).collect();
     let type_name = match v.kind {
         Kind::Real => "Real",
         Kind::Integer => "Integer",
@@ -201,11 +215,42 @@ fn model_structure(w: &mut W) {
     end(w, "ModelStructure");
 }
 
-fn document(guid: &str) -> String {
+/// LogCategories and DefaultExperiment (the same in FMI 2.0 and 3.0).
+fn log_categories_and_experiment(w: &mut W) {
+    start(w, "LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        empty(
+            w,
+            "Category",
+            &[("name", name), ("description", description)],
+        );
+    }
+    end(w, "LogCategories");
+    empty(
+        w,
+        "DefaultExperiment",
+        &[
+            ("startTime", "0"),
+            ("stopTime", "12.5"),
+            ("stepSize", "0.001"),
+        ],
+    );
+}
+
+/// The model's description and the generation tool, in both model descriptions.
+const DESCRIPTION: &str = "Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel";
+const GENERATION_TOOL: &str = concat!("self-regulated-vessel ", env!("CARGO_PKG_VERSION"));
+
+/// A writer holding the XML declaration.
+fn writer() -> W {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
-    let version = concat!("self-regulated-vessel ", env!("CARGO_PKG_VERSION"));
+    w
+}
+
+fn document(guid: &str) -> String {
+    let mut w = writer();
     start(
         &mut w,
         "fmiModelDescription",
@@ -213,11 +258,8 @@ fn document(guid: &str) -> String {
             ("fmiVersion", "2.0"),
             ("modelName", MODEL_IDENTIFIER),
             ("guid", guid),
-            (
-                "description",
-                "Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel",
-            ),
-            ("generationTool", version),
+            ("description", DESCRIPTION),
+            ("generationTool", GENERATION_TOOL),
             ("variableNamingConvention", "flat"),
             ("numberOfEventIndicators", "0"),
         ],
@@ -240,24 +282,7 @@ fn document(guid: &str) -> String {
         ],
     );
     unit_definitions(&mut w);
-    start(&mut w, "LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        empty(
-            &mut w,
-            "Category",
-            &[("name", name), ("description", description)],
-        );
-    }
-    end(&mut w, "LogCategories");
-    empty(
-        &mut w,
-        "DefaultExperiment",
-        &[
-            ("startTime", "0"),
-            ("stopTime", "12.5"),
-            ("stepSize", "0.001"),
-        ],
-    );
+    log_categories_and_experiment(&mut w);
     start(&mut w, "ModelVariables", &[]);
     for (vr, v) in TABLE.iter().enumerate() {
         scalar_variable(&mut w, vr, v);

@@ -143,8 +143,10 @@ pub struct Numerics {
     pub n_elements: u32,
     /// Largest internal time step [s]; a communication step is cut into sub-steps.
     pub dt_max: f64,
-    /// Composite Simpson segments across the wall (even, ≥ 4).
+    /// Composite Simpson segments across the wall (even, ≥ 4), used when gauss_points = 0.
     pub simpson_segments: u32,
+    /// Gauss-Legendre points across the wall; 0 = composite Simpson (the thesis's rule).
+    pub gauss_points: u32,
     /// Linearisation (Picard) passes per time step; 1 is the thesis's scheme.
     pub picard_passes: u32,
     /// Friction treatment.
@@ -157,6 +159,7 @@ impl Default for Numerics {
             n_elements: 10,
             dt_max: 5e-4,
             simpson_segments: 8,
+            gauss_points: 4,
             picard_passes: 1,
             friction: Friction::Implicit,
         }
@@ -295,6 +298,16 @@ impl Numerics {
     pub const DT_MAX: Range = Range::new(1e-7, 1.0, "internal steps of 0.1 µs to 1 s");
     pub const SIMPSON_SEGMENTS: Range = Range::new(2.0, 1000.0, "even number of segments");
     pub const PICARD_PASSES: Range = Range::new(1.0, 100.0, "passes per step");
+    pub const GAUSS_POINTS: Range = Range::new(0.0, 64.0, "0 = Simpson; 1 to 64 points");
+
+    /// The rule of the wall's thickness integral (eq 2.45).
+    pub fn rule(&self) -> crate::quadrature::Rule {
+        use crate::quadrature::Rule;
+        match self.gauss_points {
+            0 => Rule::Simpson(self.simpson_segments),
+            n => Rule::GaussLegendre(n),
+        }
+    }
 }
 
 impl Windkessel {
@@ -338,6 +351,7 @@ impl Params {
             "must be even (composite Simpson)",
         )?;
         Numerics::PICARD_PASSES.check("picard_passes", n.picard_passes as f64)?;
+        Numerics::GAUSS_POINTS.check("gauss_points", n.gauss_points as f64)?;
         let w = &self.windkessel;
         Windkessel::RESISTANCE.check("z_art", w.z_art)?;
         Windkessel::RESISTANCE.check("r_vb", w.r_vb)?;

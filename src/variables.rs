@@ -4,6 +4,8 @@
 //! Accessors read and write internal CGS values; `unit.si_per_cgs()` converts to SI.
 //! Integer and Boolean values travel as exact small integers in an `f64`.
 
+pub mod fmi3;
+
 use crate::bounds::Range;
 use crate::chemomech::{ChemoParams, MechSliding};
 use crate::params::{Blood, Friction, Geometry, Material, Numerics, Params, ToneMode, Windkessel};
@@ -410,6 +412,9 @@ pub static TABLE: &[Variable] = &[
     param!("mu_plasma", Real, Some(Unit::Viscosity), "Plasma viscosity (viscosity_law = 1)", blood.mu_plasma, crate::viscosity::MU_PLASMA_RANGE),
     param!("hematocrit", Real, None, "Discharge haematocrit (viscosity_law = 1)", blood.hematocrit, crate::viscosity::HEMATOCRIT_RANGE),
     param!("n_parallel", Real, None, "Identical vessels in parallel (a vascular bed): port flows, volume, compliance n times one vessel's, resistance 1/n; the Windkessel stands for the whole bed", n_parallel, Params::N_PARALLEL),
+    param!("n_detached", Real, None, "Attached fraction n_det below which the contractile lattice counts as detached: reassembly weight exp(-n_AMp/n_det); 0 = no reassembly (the thesis)", chemo.n_detached, ChemoParams::N_DETACHED),
+    param!("tau_lattice", Real, Some(Unit::Time), "Time constant of the detached lattice's return to the rest sliding 1e-3", chemo.tau_lattice, ChemoParams::TAU_LATTICE),
+    param!("gauss_points", Integer, None, "Gauss-Legendre points across the wall (0 = composite Simpson with simpson_segments, the thesis's rule)", numerics.gauss_points, Numerics::GAUSS_POINTS),
 ];
 
 /// The variable with value reference `vr`.
@@ -578,6 +583,11 @@ mod tests {
                     assert!(with(ok).is_ok(), "{} = {ok}: {:?}", v.name, with(ok));
                 }
                 for bad in [below, above] {
+                    // a negative count cannot reach Params (its field is unsigned: JSON
+                    // refuses it and the table above refuses it at the FMI setters)
+                    if v.kind == Kind::Integer && bad < 0.0 {
+                        continue;
+                    }
                     assert!(with(bad).is_err(), "{} = {bad}", v.name);
                 }
             }

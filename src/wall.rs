@@ -2,10 +2,12 @@
 //! (thesis ch. 2.2, eqs 2.27-2.48, 2.78, 2.86; active stress of eq 4.14 as a hook).
 //!
 //! The unknown is the loaded inner radius r_i (A = π r_i²). The transmural pressure
-//! P − P_ext(r_i) is the thickness integral of eq 2.45, evaluated by composite Simpson in
+//! P − P_ext(r_i) is the thickness integral of eq 2.45, evaluated by Gauss-Legendre (or the
+//! thesis's composite Simpson, `quadrature::Rule`) in
 //! the stress-free radius R, together with its analytic derivative dP/dr_i.
 
 use crate::params::{Geometry, Material};
+pub use crate::quadrature::{simpson_weight, Rule};
 use std::f64::consts::PI;
 
 /// Why the wall could not carry a pressure.
@@ -46,18 +48,6 @@ impl ActiveStress for Uniform {
     }
 }
 
-/// Composite Simpson weight (1, 4, 2, …, 4, 1) of point k of n (n even), without the
-/// h/3 factor.
-pub fn simpson_weight(k: usize, n: usize) -> f64 {
-    if k == 0 || k == n {
-        1.0
-    } else if k % 2 == 1 {
-        4.0
-    } else {
-        2.0
-    }
-}
-
 /// Transmural pressure at one inner radius, with derivatives.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallState {
@@ -94,24 +84,52 @@ pub struct Wall {
     pub kappa: f64,
     pub lambda_z: f64,
     pub material: Material,
-    /// Simpson nodes R_k and weights w_k (including the 1/3 · ΔR factor).
-    nodes: Vec<(f64, f64)>,
-    /// cos²φ.
-    cos2: f64,
-    /// sin²φ · λz².
-    lz2_sin2: f64,
+    /// Quadrature points across the thickness.
+    points: Vec<Point>,
+    energy: Energy,
 }
 
-/// Passive integrand of eq 2.45 and its derivative in the loaded radius r, at fixed R.
+/// One quadrature point across the thickness, with what eq 2.45 needs there that does
+/// not depend on the load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point {
+    /// Weight w_k [cm].
+    w: f64,
+    /// (R² − R_i²)/(κ λz): r² = this + r_i² (eq 2.31) [cm²].
+    r2_offset: f64,
+    /// κ/R: λθ = (κ/R) r (eq 2.34) [1/cm].
+    kappa_over_r: f64,
+    /// R/(κ λz): λr = this / r (eq 2.33), and 1/(λθ λz r) = this / r² [cm].
+    r_over_kl: f64,
+}
+
+/// The strain-energy constants of eq 2.47 as the integrand uses them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Energy {
+    c: f64,
+    /// k2 (1 − α), k2 α.
+    k2_iso: f64,
+    k2_aniso: f64,
+    /// 2 k1 (1 − α), 2 k1 α.
+    k1_iso: f64,
+    k1_aniso: f64,
+    /// cos²φ and sin²φ · λz².
+    cos2: f64,
+    lz2_sin2: f64,
+    /// λz².
+    lz2: f64,
+}
+
+/// Passive integrand of eq 2.45 and its derivative in the loaded radius r, at fixed R
+/// (point `q`, r and 1/r given).
 #[inline]
-fn passive_integrand(wall: &Wall, big_r: f64, r: f64) -> (f64, f64) {
-    let m = &wall.material;
-    let lt = wall.kappa * r / big_r; // eq 2.34
-    let lr = big_r / (r * wall.kappa * wall.lambda_z); // eq 2.33
+fn passive_integrand(m: &Energy, q: &Point, r: f64, inv_r: f64) -> (f64, f64) {
+    let lt = q.kappa_over_r * r; // eq 2.34
+    let lr = q.r_over_kl * inv_r; // eq 2.33
     let lt2 = lt * lt;
     let lr2 = lr * lr;
-    let i1 = lr2 + lt2 + wall.lambda_z * wall.lambda_z; // eq 2.37
-    let i4 = lt2 * wall.cos2 + wall.lz2_sin2; // eq 2.38
+    let i1 = lr2 + lt2 + m.lz2; // eq 2.37
+    let i4 = lt2 * m.cos2 + m.lz2_sin2; // eq 2.38
     let e = i1 - 3.0;
     // fibres bear no compression: the anisotropic (I4 − 1) part is nullified for I4 < 1
     let (m4, on4) = if i4 > 1.0 {
@@ -119,47 +137,62 @@ fn passive_integrand(wall: &Wall, big_r: f64, r: f64) -> (f64, f64) {
     } else {
         (0.0, 0.0)
     };
-    let x = (m.k2 * ((1.0 - m.alpha) * e * e + m.alpha * m4 * m4)).exp();
+    let x = (m.k2_iso * e * e + m.k2_aniso * m4 * m4).exp();
     // ∂Ψ/∂I1, ∂Ψ/∂I4 of eq 2.47 (two fibre families with ±φ contribute equally)
-    let psi1 = m.c + 2.0 * m.k1 * (1.0 - m.alpha) * e * x;
-    let psi4 = 2.0 * m.k1 * m.alpha * m4 * x;
+    let psi1 = m.c + m.k1_iso * e * x;
+    let psi4 = m.k1_aniso * m4 * x;
     // λθ ∂Ψ/∂λθ − λr ∂Ψ/∂λr
-    let s = 2.0 * psi1 * (lt2 - lr2) + 2.0 * psi4 * lt2 * wall.cos2;
+    let s = 2.0 * psi1 * (lt2 - lr2) + 2.0 * psi4 * lt2 * m.cos2;
     // derivatives in r: dλθ/dr = λθ/r, dλr/dr = −λr/r
-    let di1 = 2.0 * (lt2 - lr2) / r;
-    let di4 = 2.0 * lt2 * wall.cos2 / r;
-    let de = m.k2 * (2.0 * (1.0 - m.alpha) * e * di1 + 2.0 * m.alpha * m4 * di4);
-    let dpsi1 = 2.0 * m.k1 * (1.0 - m.alpha) * x * (di1 + e * de);
-    let dpsi4 = 2.0 * m.k1 * m.alpha * x * (on4 * di4 + m4 * de);
+    let di1 = 2.0 * (lt2 - lr2) * inv_r;
+    let di4 = 2.0 * lt2 * m.cos2 * inv_r;
+    let de = 2.0 * (m.k2_iso * e * di1 + m.k2_aniso * m4 * di4);
+    let dpsi1 = m.k1_iso * x * (di1 + e * de);
+    let dpsi4 = m.k1_aniso * x * (on4 * di4 + m4 * de);
     let ds = 2.0 * dpsi1 * (lt2 - lr2)
-        + 2.0 * psi1 * 2.0 * (lt2 + lr2) / r
-        + 2.0 * wall.cos2 * (dpsi4 * lt2 + psi4 * 2.0 * lt2 / r);
+        + 4.0 * psi1 * (lt2 + lr2) * inv_r
+        + 2.0 * m.cos2 * (dpsi4 * lt2 + 2.0 * psi4 * lt2 * inv_r);
     // 1/(λθ λz r) = R/(κ λz r²)
-    let f = big_r / (wall.kappa * wall.lambda_z);
-    let g = s * f / (r * r);
-    let dg = f * (ds / (r * r) - 2.0 * s / (r * r * r));
+    let inv_r2 = inv_r * inv_r;
+    let g = s * q.r_over_kl * inv_r2;
+    let dg = q.r_over_kl * inv_r2 * (ds - 2.0 * s * inv_r);
     (g, dg)
 }
 
 impl Wall {
-    /// The wall of `geometry` and `material`, integrated with `segments` Simpson segments.
-    pub fn new(geometry: &Geometry, material: &Material, segments: u32) -> Wall {
+    /// The wall of `geometry` and `material`, its thickness integral by `rule`.
+    pub fn new(geometry: &Geometry, material: &Material, rule: Rule) -> Wall {
         let r_i_sf = geometry.r_inner_sf();
         let h = geometry.thickness_lf();
-        let n = segments.max(2) as usize & !1;
-        let dr = h / n as f64;
-        let nodes = (0..=n)
-            .map(|k| (r_i_sf + k as f64 * dr, simpson_weight(k, n) * dr / 3.0))
+        let kl = geometry.kappa * geometry.lambda_z;
+        let points = rule
+            .nodes(r_i_sf, h)
+            .into_iter()
+            .map(|(big_r, w)| Point {
+                w,
+                r2_offset: (big_r * big_r - r_i_sf * r_i_sf) / kl,
+                kappa_over_r: geometry.kappa / big_r,
+                r_over_kl: big_r / kl,
+            })
             .collect();
+        let m = material;
         Wall {
             r_i_sf,
             h,
             kappa: geometry.kappa,
             lambda_z: geometry.lambda_z,
             material: *material,
-            nodes,
-            cos2: material.phi.cos().powi(2),
-            lz2_sin2: (geometry.lambda_z * material.phi.sin()).powi(2),
+            points,
+            energy: Energy {
+                c: m.c,
+                k2_iso: m.k2 * (1.0 - m.alpha),
+                k2_aniso: m.k2 * m.alpha,
+                k1_iso: 2.0 * m.k1 * (1.0 - m.alpha),
+                k1_aniso: 2.0 * m.k1 * m.alpha,
+                cos2: m.phi.cos().powi(2),
+                lz2_sin2: (geometry.lambda_z * m.phi.sin()).powi(2),
+                lz2: geometry.lambda_z * geometry.lambda_z,
+            },
         }
     }
 
@@ -177,7 +210,11 @@ impl Wall {
 
     /// Mid-wall circumferential stretch λθ = κ (r_i + r_o)/(R_i + R_o) (eq 2.86).
     pub fn lambda_mid(&self, r_inner: f64) -> f64 {
-        self.kappa * (r_inner + self.outer_radius(r_inner)) / (2.0 * self.r_i_sf + self.h)
+        self.lambda_of(r_inner, self.outer_radius(r_inner))
+    }
+
+    fn lambda_of(&self, r_inner: f64, r_outer: f64) -> f64 {
+        self.kappa * (r_inner + r_outer) / (2.0 * self.r_i_sf + self.h)
     }
 
     /// Inner radius whose mid-wall stretch (eq 2.86) is `lambda_mid`: the exact inverse of
@@ -195,14 +232,16 @@ impl Wall {
     /// P − P_ext and dP/dr_i at inner radius r_i (eq 2.45 with eq 4.14's active term).
     pub fn state(&self, r_inner: f64, active: &impl ActiveStress) -> WallState {
         let (mut p, mut dp) = (0.0, 0.0);
-        for &(big_r, w) in &self.nodes {
-            let r = self.loaded_radius(big_r, r_inner);
-            let (g, dg) = passive_integrand(self, big_r, r);
-            p += w * g;
-            dp += w * dg * r_inner / r; // dr/dr_i = r_i / r at fixed R
+        let ri2 = r_inner * r_inner;
+        for q in &self.points {
+            let r = (q.r2_offset + ri2).sqrt(); // eq 2.31
+            let inv_r = 1.0 / r;
+            let (g, dg) = passive_integrand(&self.energy, q, r, inv_r);
+            p += q.w * g;
+            dp += q.w * dg * r_inner * inv_r; // dr/dr_i = r_i / r at fixed R
         }
         let r_outer = self.outer_radius(r_inner);
-        let lambda_mid = self.lambda_mid(r_inner);
+        let lambda_mid = self.lambda_of(r_inner, r_outer);
         // uniform σθ,a: ∫ σ/(λθ λz r) dR = σ ∫ dr/r = σ ln(r_o/r_i), exactly
         let (sigma, dsigma) = active.stress(lambda_mid);
         if sigma != 0.0 || dsigma != 0.0 {
@@ -286,9 +325,28 @@ impl Wall {
             if !(s.dp_dri > 0.0 && newton > lo && newton < hi) {
                 break;
             }
+            if (newton - s.r_inner).abs() <= ACCEPT_STEP * s.r_inner {
+                return Ok(self.accepted(&s, newton, p));
+            }
             s = self.state(newton, active);
         }
         self.solve_bracketed(p, tol_p, first, active)
+    }
+
+    /// The root one Newton step from `s` lands on, taken without evaluating the integral
+    /// there: after a step of relative size δ = |Δr|/r Newton's residual is
+    /// ½ κ δ |f| with κ = r P''/P' (quadratic convergence), and dP/dr_i moves by κ δ
+    /// relatively; for δ ≤ [`ACCEPT_STEP`] both are below rounding (κ < 10⁴ for any wall
+    /// in the ranges). P is the target, dP/dr_i the one at `s`.
+    fn accepted(&self, s: &WallState, r_inner: f64, p: f64) -> WallState {
+        let r_outer = self.outer_radius(r_inner);
+        WallState {
+            p,
+            dp_dri: s.dp_dri,
+            r_inner,
+            r_outer,
+            lambda_mid: self.lambda_of(r_inner, r_outer),
+        }
     }
 
     /// The safeguarded fallback of [`Wall::solve`], from the state `s` at the guess.
@@ -371,6 +429,9 @@ impl Wall {
 /// Newton steps [`Wall::solve`] takes from the warm start before it falls back to the
 /// bracketed search (a warm start converges in 2-4).
 const NEWTON_FIRST: usize = 8;
+/// The largest relative Newton step taken without a confirming evaluation
+/// ([`Wall::accepted`]): the area it leaves is within κ δ² ≲ 10⁻¹⁴ of the root.
+const ACCEPT_STEP: f64 = 1e-9;
 /// Most expansion steps of the bracket search.
 const BRACKET_STEPS: usize = 64;
 /// Most safeguarded Newton / bisection steps inside the bracket (bisection alone halves
@@ -387,7 +448,7 @@ mod tests {
 
     fn baseline() -> Wall {
         let p = Params::default();
-        Wall::new(&p.geometry, &p.material, 8)
+        Wall::new(&p.geometry, &p.material, Rule::Simpson(8))
     }
 
     #[test]
@@ -405,7 +466,7 @@ mod tests {
         for (alpha, phi) in [(0.0, 0.0), (0.5, 0.6), (1.0, 0.3)] {
             p.material.alpha = alpha;
             p.material.phi = phi;
-            let w = Wall::new(&p.geometry, &p.material, 8);
+            let w = Wall::new(&p.geometry, &p.material, Rule::Simpson(8));
             for r in [0.006, 0.009, 0.0125, 0.016] {
                 let h = 1e-7 * r;
                 let d = (w.state(r + h, &Passive).p - w.state(r - h, &Passive).p) / (2.0 * h);
@@ -566,7 +627,7 @@ mod tests {
         // 2e-5 (relative) of the converged integral, far inside the 1% flow anchors
         let p = Params::default();
         let at = |n| {
-            Wall::new(&p.geometry, &p.material, n)
+            Wall::new(&p.geometry, &p.material, Rule::Simpson(n))
                 .state(0.0125, &Passive)
                 .p
         };
@@ -574,5 +635,49 @@ mod tests {
         let (e8, e16) = ((at(8) - exact).abs(), (at(16) - exact).abs());
         assert!(e8 / e16 > 12.0 && e8 / e16 < 20.0, "ratio {}", e8 / e16);
         assert!(e8 < 2e-5 * exact.abs());
+    }
+
+    /// Relative error of P and dP/dr_i against a converged integral (Gauss-Legendre, 64
+    /// points), the largest over inner radii from the load-free lumen to far beyond any
+    /// physiological stretch (P from about −20 to 600 mmHg for the baseline).
+    fn rule_error(rule: Rule) -> (f64, f64) {
+        let p = Params::default();
+        let exact = Wall::new(&p.geometry, &p.material, Rule::GaussLegendre(64));
+        let wall = Wall::new(&p.geometry, &p.material, rule);
+        let (mut ep, mut ed) = (0.0f64, 0.0f64);
+        for k in 0..=60 {
+            let ri = p.geometry.r_inner_lf() * (0.8 + 0.015 * k as f64);
+            let (a, b) = (wall.state(ri, &Passive), exact.state(ri, &Passive));
+            // relative to the pressure scale c (P crosses 0 near the load-free radius)
+            ep = ep.max((a.p - b.p).abs() / (b.p.abs() + p.material.c));
+            ed = ed.max((a.dp_dri - b.dp_dri).abs() / b.dp_dri.abs());
+        }
+        (ep, ed)
+    }
+
+    #[test]
+    fn gauss_legendre_across_the_wall_against_simpson() {
+        // measured (model card §2): Simpson 8 segments (9 points) P 2.8e-5, dP/dr_i 2.0e-4;
+        // Gauss-Legendre 4 points 4.8e-6 and 4.7e-5; 3 points 1.2e-4 and 9.8e-4
+        let simpson = rule_error(Rule::Simpson(8));
+        let gauss = |n| rule_error(Rule::GaussLegendre(n));
+        for n in 2..=6 {
+            let (ep, ed) = gauss(n);
+            eprintln!("Gauss-Legendre {n}: P {ep:.2e}, dP/dr_i {ed:.2e}");
+        }
+        eprintln!("Simpson 8: P {:.2e}, dP/dr_i {:.2e}", simpson.0, simpson.1);
+        // the default (4 points) is at least as accurate as the thesis's Simpson rule with
+        // 8 segments, in P and in its derivative; 3 points are not
+        let (g4, g3) = (gauss(4), gauss(3));
+        assert!(
+            g4.0 < simpson.0 && g4.1 < simpson.1,
+            "{g4:?} vs {simpson:?}"
+        );
+        assert!(g3.0 > simpson.0, "{g3:?}");
+        assert_eq!(Params::default().numerics.rule(), Rule::GaussLegendre(4));
+        // and converges spectrally: each point gains more than a factor 10
+        for n in 2..=5 {
+            assert!(gauss(n).0 > 10.0 * gauss(n + 1).0, "{n}");
+        }
     }
 }

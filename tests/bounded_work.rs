@@ -7,7 +7,7 @@
 mod support;
 
 use self_regulated_vessel::params::{Geometry, Material, Params};
-use self_regulated_vessel::wall::{ActiveStress, Passive, Wall, MAX_EVALUATIONS};
+use self_regulated_vessel::wall::{ActiveStress, Passive, Rule, Wall, MAX_EVALUATIONS};
 use std::cell::Cell;
 use std::path::PathBuf;
 use support::fmu::*;
@@ -129,7 +129,7 @@ fn wall_solves_at_bad_geometries() {
         ..g
     });
     for geometry in cases {
-        let wall = Wall::new(&geometry, &m, 8);
+        let wall = Wall::new(&geometry, &m, Rule::Simpson(8));
         for p in [0.0, 1e5, -1e5, 1e300, 5e-324] {
             let count = Counting(Cell::new(0));
             let _ = timed("Wall::solve", CALL_BUDGET, || wall.solve(p, 5e-324, &count));
@@ -141,7 +141,7 @@ fn wall_solves_at_bad_geometries() {
         }
     }
     // and the baseline still solves with few
-    let wall = Wall::new(&g, &m, 8);
+    let wall = Wall::new(&g, &m, Rule::Simpson(8));
     assert!(wall.solve(1e5, g.r_inner_lf(), &Passive).is_ok());
 }
 
@@ -154,8 +154,7 @@ fn initialisation_at_the_corners_of_the_ranges_returns_within_its_budget() {
             continue;
         };
         // the work is linear in the size parameters: their maxima are not a budget case
-        let sizes = ["n_elements", "simpson_segments", "picard_passes"];
-        let corners = if sizes.contains(&v.name) {
+        let corners = if harness::SIZES.contains(&v.name) {
             vec![lo]
         } else {
             vec![lo, hi]
@@ -218,6 +217,30 @@ fn random_serialized_states_are_refused_or_restored_within_the_budget() {
     }
 }
 
+/// The same seeded drivers through the fmi3 functions (other seeds: other sequences).
+#[test]
+fn random_fmi3_call_sequences_return_within_their_budgets() {
+    for seed in 0..150 {
+        harness::call_sequence3(&random_bytes(3000 + seed, 200));
+    }
+}
+
+#[test]
+fn random_fmi3_parameter_sets_initialise_or_are_refused_within_the_budget() {
+    for seed in 0..40 {
+        harness::parameter_set3(&random_bytes(4000 + seed, 300));
+    }
+}
+
+#[test]
+fn random_fmi3_serialized_states_are_refused_or_restored_within_the_budget() {
+    for seed in 0..40 {
+        let mut bytes = random_bytes(5000 + seed, 64);
+        bytes[0] = (seed % 3) as u8;
+        harness::deserialize3(&bytes);
+    }
+}
+
 /// A fuzz driver of `support::harness`.
 type Driver = fn(&[u8]);
 
@@ -242,10 +265,16 @@ fn regressions(target: &str) -> Vec<PathBuf> {
 
 #[test]
 fn every_input_the_fuzzer_found_is_replayed() {
-    let drivers: [(&str, Driver); 3] = [
+    // every finding through both layers
+    let drivers: [(&str, Driver); 8] = [
         ("call_sequence", harness::call_sequence),
         ("deserialize_state", harness::deserialize),
         ("parameter_set", harness::parameter_set),
+        ("call_sequence3", harness::call_sequence),
+        ("call_sequence", harness::call_sequence3),
+        ("call_sequence3", harness::call_sequence3),
+        ("deserialize_state", harness::deserialize3),
+        ("parameter_set", harness::parameter_set3),
     ];
     let mut replayed = 0;
     for (target, driver) in drivers {

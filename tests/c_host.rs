@@ -258,3 +258,44 @@ fn a_c_master_runs_the_packed_fmu() {
         .expect("q_in");
     assert!(q_in > 0.0 && q_in < 1e-6, "q_in = {q_in} m3/s");
 }
+
+#[test]
+fn a_c_master_runs_the_packed_fmi3_fmu() {
+    let dir = work_dir("c_host3");
+    let unpacked = unpack(&support::fmu3_path(), &dir);
+    let exe = dir.join("host3");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    compile_with(&cc, "host3.c", &exe, &["-g"], &["-ldl"]);
+    let out = Command::new(&exe)
+        .arg(&unpacked)
+        .output()
+        .expect("run the FMI 3.0 C host");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "the FMI 3.0 C host failed:\n{stdout}");
+    assert!(
+        stdout.contains("SUMMARY failures=0 ") && !stdout.contains("FAIL"),
+        "{stdout}"
+    );
+    let token = self_regulated_vessel::model_description::fmi3::instantiation_token();
+    let has = |line: &str| stdout.lines().any(|l| l == line);
+    assert!(
+        has(&format!("RESULT token {token}")),
+        "stale FMU?\n{stdout}"
+    );
+    for line in [
+        "RESULT restore_bitexact 1",
+        "RESULT deserialize_bitexact 1",
+        "RESULT reset_bitexact 1",
+    ] {
+        assert!(has(line), "`{line}` missing:\n{stdout}");
+    }
+    // the FMI 3.0 logger (status, category, message) received the reasons
+    for needle in [
+        "LOG 3 logStatusError fmi3InstantiateCoSimulation: instantiationToken \"{not-the-token}\"",
+        "fmi3InstantiateModelExchange: this FMU supports Co-Simulation only",
+        "fmi3GetFloat64: nValues = 45, but the 6 variables hold 46 values",
+        "fmi3SetUInt64: `n_nodes` is a structural parameter",
+    ] {
+        assert!(stdout.contains(needle), "`{needle}` not logged:\n{stdout}");
+    }
+}

@@ -8,179 +8,15 @@
 mod support;
 
 use fmi::fmi2::instance::{CoSimulation, Common};
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
-use std::collections::{BTreeMap, HashMap, HashSet};
-use std::io::Read;
-
-// ---------------------------------------------------------------------------------
-// a small element tree
-
-#[derive(Debug, Default)]
-struct Element {
-    name: String,
-    attrs: BTreeMap<String, String>,
-    children: Vec<Element>,
-}
-
-impl Element {
-    fn attr(&self, key: &str) -> Option<&str> {
-        self.attrs.get(key).map(String::as_str)
-    }
-
-    fn child(&self, name: &str) -> Option<&Element> {
-        self.children.iter().find(|c| c.name == name)
-    }
-
-    fn all<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
-        self.children.iter().filter(move |c| c.name == name)
-    }
-}
-
-fn element(e: &BytesStart) -> Element {
-    let mut attrs = BTreeMap::new();
-    for a in e.attributes() {
-        let a = a.expect("well-formed attribute");
-        let key = String::from_utf8(a.key.as_ref().to_vec()).expect("UTF-8 name");
-        let value = a.unescape_value().expect("valid escapes").into_owned();
-        assert!(
-            attrs.insert(key.clone(), value).is_none(),
-            "duplicate attribute {key}"
-        );
-    }
-    Element {
-        name: String::from_utf8(e.name().as_ref().to_vec()).expect("UTF-8 name"),
-        attrs,
-        children: Vec::new(),
-    }
-}
-
-/// The document's root element (XML well-formedness is checked on the way).
-fn parse(xml: &str) -> Element {
-    let mut reader = Reader::from_str(xml);
-    reader.config_mut().trim_text(true);
-    let mut stack: Vec<Element> = vec![Element::default()];
-    let mut declared_utf8 = false;
-    loop {
-        match reader.read_event().expect("well-formed XML") {
-            Event::Decl(d) => {
-                let enc = d.encoding().map(|e| e.expect("encoding").into_owned());
-                declared_utf8 = enc
-                    .as_deref()
-                    .is_none_or(|e| e.eq_ignore_ascii_case(b"UTF-8"));
-            }
-            Event::Start(e) => stack.push(element(&e)),
-            Event::Empty(e) => {
-                let el = element(&e);
-                stack.last_mut().unwrap().children.push(el);
-            }
-            Event::End(e) => {
-                let el = stack.pop().unwrap();
-                assert_eq!(e.name().as_ref(), el.name.as_bytes(), "mismatched end tag");
-                stack.last_mut().unwrap().children.push(el);
-            }
-            Event::Text(t) => {
-                let t = t.unescape().expect("text");
-                assert!(t.trim().is_empty(), "unexpected text {t:?}");
-            }
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    assert!(declared_utf8, "modelDescription.xml must be UTF-8");
-    assert_eq!(stack.len(), 1, "unclosed elements");
-    let mut doc = stack.pop().unwrap();
-    assert_eq!(doc.children.len(), 1, "one root element");
-    doc.children.pop().unwrap()
-}
-
-/// modelDescription.xml of the packed FMU, and the names of the files in it.
-fn packed() -> (String, HashSet<String>) {
-    let file = std::fs::File::open(support::fmu_path()).expect("open the FMU");
-    let mut zip = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
-    let names: HashSet<String> = zip.file_names().map(String::from).collect();
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml")
-        .expect("modelDescription.xml at the archive root")
-        .read_to_string(&mut xml)
-        .expect("UTF-8 text");
-    (xml, names)
-}
-
-fn boolean(v: &str) -> Option<bool> {
-    match v {
-        "true" | "1" => Some(true),
-        "false" | "0" => Some(false),
-        _ => None,
-    }
-}
-
-fn is_c_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
-
-/// xs:dateTime, as fmiModelDescription's generationDateAndTime: YYYY-MM-DDThh:mm:ss with
-/// optional fraction and zone.
-fn is_date_time(s: &str) -> bool {
-    let b = s.as_bytes();
-    let digits =
-        |r: std::ops::Range<usize>| r.clone().all(|i| b.get(i).is_some_and(u8::is_ascii_digit));
-    if b.len() < 19
-        || !(digits(0..4) && digits(5..7) && digits(8..10) && digits(11..13))
-        || !(digits(14..16) && digits(17..19))
-        || b[4] != b'-'
-        || b[7] != b'-'
-        || b[10] != b'T'
-        || b[13] != b':'
-        || b[16] != b':'
-    {
-        return false;
-    }
-    let mut rest = &s[19..];
-    if let Some(frac) = rest.strip_prefix('.') {
-        let n = frac.chars().take_while(char::is_ascii_digit).count();
-        if n == 0 {
-            return false;
-        }
-        rest = &frac[n..];
-    }
-    matches!(rest, "" | "Z")
-        || (rest.len() == 6
-            && (rest.starts_with('+') || rest.starts_with('-'))
-            && rest.as_bytes()[3] == b':')
-}
+use std::collections::{BTreeMap, HashSet};
+use support::xml_tree::{
+    assert_caught, boolean, check_default_experiment, check_log_categories, check_units,
+    combination_allowed, initial_allowed, is_c_identifier, is_date_time, packed, parse, Element,
+    Mutation,
+};
 
 // ---------------------------------------------------------------------------------
 // the FMI 2.0 rules
-
-/// Causality x variability combinations the standard allows (section 2.2.7 table).
-fn combination_allowed(causality: &str, variability: &str) -> bool {
-    matches!(
-        (causality, variability),
-        ("parameter", "fixed" | "tunable")
-            | ("calculatedParameter", "fixed" | "tunable")
-            | ("input", "discrete" | "continuous")
-            | ("output", "constant" | "discrete" | "continuous")
-            | ("local", _)
-            | ("independent", "continuous")
-    )
-}
-
-/// The `initial` values allowed for a combination, the default first (section 2.2.7);
-/// empty: `initial` must not be given.
-fn initial_allowed(causality: &str, variability: &str) -> &'static [&'static str] {
-    match (causality, variability) {
-        ("output" | "local", "constant") => &["exact"],
-        ("parameter", "fixed" | "tunable") => &["exact"],
-        ("calculatedParameter" | "local", "fixed" | "tunable") => &["calculated", "approx"],
-        ("output" | "local", "discrete" | "continuous") => &["calculated", "exact", "approx"],
-        _ => &[],
-    }
-}
 
 /// One ScalarVariable as the checks need it.
 #[derive(Debug)]
@@ -285,32 +121,7 @@ fn check(md: &Element, files: &HashSet<String>) {
     assert!(!flag("needsExecutionTool"));
     assert!(flag("canGetAndSetFMUstate") || !flag("canSerializeFMUstate"));
 
-    // UnitDefinitions: unique units and display units
-    let mut units: HashMap<String, HashSet<String>> = HashMap::new();
-    if let Some(defs) = md.child("UnitDefinitions") {
-        assert!(!defs.children.is_empty(), "no empty UnitDefinitions");
-        for u in defs.all("Unit") {
-            let name = u.attr("name").expect("Unit name").to_string();
-            let mut shown = HashSet::new();
-            for d in u.all("DisplayUnit") {
-                let dn = d.attr("name").expect("DisplayUnit name");
-                let factor: f64 = d.attr("factor").unwrap_or("1").parse().expect("factor");
-                assert!(factor != 0.0 && factor.is_finite(), "{name}/{dn} factor");
-                if let Some(o) = d.attr("offset") {
-                    o.parse::<f64>().expect("offset");
-                }
-                assert!(
-                    shown.insert(dn.to_string()),
-                    "{name}: display unit {dn} twice"
-                );
-            }
-            assert!(u.all("BaseUnit").count() <= 1, "{name}: one BaseUnit");
-            assert!(
-                units.insert(name.clone(), shown).is_none(),
-                "unit {name} twice"
-            );
-        }
-    }
+    let units = check_units(md);
     let type_names: HashSet<String> = md
         .child("TypeDefinitions")
         .map(|t| {
@@ -320,28 +131,8 @@ fn check(md: &Element, files: &HashSet<String>) {
         })
         .unwrap_or_default();
 
-    // LogCategories
-    let mut categories = HashSet::new();
-    if let Some(lc) = md.child("LogCategories") {
-        for c in lc.all("Category") {
-            let n = c.attr("name").expect("Category name");
-            assert!(
-                !n.is_empty() && categories.insert(n.to_string()),
-                "category {n}"
-            );
-        }
-    }
-
-    // DefaultExperiment
-    if let Some(de) = md.child("DefaultExperiment") {
-        let num = |k: &str| de.attr(k).map(|v| v.parse::<f64>().expect(k));
-        let (start, stop) = (num("startTime").unwrap_or(0.0), num("stopTime"));
-        if let Some(stop) = stop {
-            assert!(stop > start, "stopTime {stop} > startTime {start}");
-        }
-        assert!(num("stepSize").is_none_or(|h| h > 0.0));
-        assert!(num("tolerance").is_none_or(|t| t > 0.0));
-    }
+    check_log_categories(md);
+    check_default_experiment(md);
 
     // ModelVariables
     let vars = variables(md);
@@ -608,7 +399,7 @@ fn check(md: &Element, files: &HashSet<String>) {
 
 #[test]
 fn model_description_passes_the_compliance_checks() {
-    let (xml, files) = packed();
+    let (xml, files) = packed(&support::fmu_path());
     check(&parse(&xml), &files);
 }
 
@@ -645,8 +436,7 @@ fn structure<'a>(md: &'a mut Element, name: &str) -> &'a mut Vec<Element> {
 
 #[test]
 fn the_checks_catch_known_violations() {
-    let (xml, files) = packed();
-    type Mutation = fn(&mut Element, &mut HashSet<String>);
+    let (xml, files) = packed(&support::fmu_path());
     let mutations: Vec<(&str, Mutation)> = vec![
         ("duplicate name", |md, _| {
             let vars = scalar_variables(md);
@@ -740,18 +530,12 @@ fn the_checks_catch_known_violations() {
             md.attrs.insert("generationDateAndTime".into(), d);
         }),
     ];
-    for (what, mutate) in mutations {
-        let mut md = parse(&xml);
-        let mut f = files.clone();
-        mutate(&mut md, &mut f);
-        let caught = std::panic::catch_unwind(|| check(&md, &f)).is_err();
-        assert!(caught, "the checks missed: {what}");
-    }
+    assert_caught(&xml, &files, check, mutations);
 }
 
 #[test]
 fn the_checkers_simulation_runs_from_instantiate_to_terminate() {
-    let (xml, _) = packed();
+    let (xml, _) = packed(&support::fmu_path());
     let md = parse(&xml);
     let vars = variables(&md);
     let of = |kind: &str| -> Vec<u32> {

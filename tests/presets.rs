@@ -62,7 +62,7 @@ fn stress_free_radii_are_those_of_eq_2_78_and_of_the_thesis() {
 fn passive_curves_are_monotone_and_solvable_over_the_fitted_range() {
     for p in PRESETS {
         let q = (p.params)();
-        let wall = Wall::new(&q.geometry, &q.material, q.numerics.simpson_segments);
+        let wall = Wall::new(&q.geometry, &q.material, q.numerics.rule());
         let (lo, hi) = presets::fitted_range(p);
         let mut last: Option<(f64, f64)> = None;
         let mut guess = q.geometry.r_inner_lf();

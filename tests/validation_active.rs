@@ -143,7 +143,7 @@ fn steady_area(params: &Params, wall: &Wall, xi: &signalling::State, p: f64) -> 
 }
 
 fn wall_of(p: &Params) -> Wall {
-    Wall::new(&p.geometry, &p.material, p.numerics.simpson_segments)
+    Wall::new(&p.geometry, &p.material, p.numerics.rule())
 }
 
 // ---------------------------------------------------------------------------------------
@@ -626,12 +626,11 @@ fn interventions_order() {
     }
 }
 
-/// Interventions switch at any time: at 60 mmHg H1152 washed in for 20 s reaches its steady
-/// diameter, washed out returns to control; calcium-free reaches the passive diameter
-/// (ξ5 decays at ≈ 0.98/τ: after 20 s n_AMp ~ 10⁻⁹). Tolerance 0.5 % (after 20 s the
-/// slowest signalling mode, ≈ 1/τ, has decayed to e⁻²⁰; the sliding settles faster). At
-/// 40 mmHg (below the bistable range, card §4a) calcium re-addition restores the tone. At
-/// 60 mmHg it does not (open problem, card §7): the report is printed, not asserted.
+/// Interventions switch at any time: at 40 and 60 mmHg H1152 washed in for 20 s reaches its
+/// steady diameter, washed out returns to control; calcium-free reaches the passive
+/// diameter (ξ5 decays at ≈ 0.98/τ: after 20 s n_AMp ~ 10⁻⁹) and calcium re-added
+/// restores the tone. Tolerance 0.5 % (after 20 s the slowest signalling mode, ≈ 1/τ, has
+/// decayed to e⁻²⁰; the sliding settles faster).
 #[test]
 fn interventions_switch_at_any_time() {
     let p = active(1e-3);
@@ -666,12 +665,69 @@ fn interventions_switch_at_any_time() {
             um(off.d_inner_mean)
         );
         assert!((on.d_inner_mean / pas - 1.0).abs() < 5e-3);
-        if pm < 50.0 {
-            assert!((off.d_inner_mean / control - 1.0).abs() < 5e-3);
-        } else {
+        assert!((off.d_inner_mean / control - 1.0).abs() < 5e-3);
+    }
+}
+
+/// Issue 10's protocol: at 60 and 100 mmHg (ΔP = 1 mmHg), from the control steady state,
+/// ten cycles of 20 s calcium-free and 40 s with calcium again: 40 s after every
+/// re-addition the inner diameter is within 1 % of control, and the ten cycles drift by
+/// less than 0.5 %. The same for H1152 and GF109203X washed in for 20 s and out for 40 s.
+/// Before the lattice reassembly (card §7a) the calcium-free washout was irreversible
+/// above ≈ 50 mmHg (60 mmHg: 269.7 against 157.3 µm). Washouts of 1 to 12 s: at 60 mmHg
+/// every one recovers; at 100 mmHg those of 4-8 s do not (calcium returns while n_AMp is
+/// still 0.02-0.0002 and ū is past the saddle: the known limitation of card §7a, pinned here
+/// so that a change shows), those up to 3 s and from 12 s do.
+#[test]
+fn washouts_are_reversible() {
+    let p = active(1e-3);
+    let hold = |v: &mut Vessel, b: Inputs, t: f64| run(v, &|_| b, 0.05, t).last().unwrap().1;
+    for pm in [60.0, 100.0] {
+        let b = bc(pm, pm - 1.0);
+        let control = steady(p, &b).outputs().d_inner_mean;
+        for (name, iv) in [
+            ("calcium-free", CA_FREE),
+            ("H1152", H1152),
+            ("GF109203X", GF),
+        ] {
+            let mut v = steady(p, &b);
+            let mut after = Vec::new();
+            let mut widest: f64 = 0.0;
+            for _ in 0..10 {
+                widest = widest.max(hold(&mut v, with(iv, b), 20.0).d_inner_mean);
+                after.push(hold(&mut v, b, 40.0).d_inner_mean);
+            }
+            let worst = after
+                .iter()
+                .map(|d| (d / control - 1.0).abs())
+                .fold(0.0, f64::max);
+            let drift = (after[9] / after[0] - 1.0).abs();
             println!(
-                "  (known limitation: above ≈ 50 mmHg the washout lets ū pass the saddle; the tone does not return)"
+                "{pm} mmHg, {name} 20 s / control 40 s × 10: control {:.3} µm, during {:.3}, 40 s after: first {:.3}, last {:.3} µm; worst {worst:.1e}, drift {drift:.1e}",
+                um(control),
+                um(widest),
+                um(after[0]),
+                um(after[9])
             );
+            assert!(worst < 1e-2, "{pm} mmHg {name}: {worst:e}");
+            assert!(drift < 5e-3, "{pm} mmHg {name}: drift {drift:e}");
+            assert!(widest > 1.2 * control, "{pm} mmHg {name}: the drug acted");
+        }
+        for washout in [1.0, 2.0, 3.0, 4.0, 5.0, 8.0, 12.0] {
+            let mut v = steady(p, &b);
+            let during = hold(&mut v, with(CA_FREE, b), washout);
+            let d = hold(&mut v, b, 40.0).d_inner_mean;
+            let recovered = (d / control - 1.0).abs() < 1e-2;
+            println!(
+                "{pm} mmHg, {washout} s calcium-free (ū {:.3}, n_AMp {:.1e}): 40 s after {:.3} µm ({:+.1e}){}",
+                during.u_fs,
+                during.n_amp,
+                um(d),
+                d / control - 1.0,
+                if recovered { "" } else { "  NOT RECOVERED (card §7a)" }
+            );
+            let window = pm > 80.0 && (4.0..=8.0).contains(&washout);
+            assert_eq!(recovered, !window, "{pm} mmHg, {washout} s");
         }
     }
 }

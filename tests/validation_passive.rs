@@ -137,11 +137,7 @@ fn wall_area(wall: &Wall, p: f64) -> f64 {
 /// (MODEL.md section 8): 8πμL·Q + ρ ln(A_in/A_out)·Q² = ∫_{P_out}^{P_in} A(P)² dP,
 /// the integral by composite Simpson (256 intervals: error ~ (ΔP/256)⁴ relative, nil).
 fn exact_tube_flow(params: &Params, p_in: f64, p_out: f64, p_ext: f64) -> f64 {
-    let wall = Wall::new(
-        &params.geometry,
-        &params.material,
-        params.numerics.simpson_segments,
-    );
+    let wall = Wall::new(&params.geometry, &params.material, params.numerics.rule());
     let area = |p: f64| wall_area(&wall, p - p_ext);
     let integral = simpson(|p| area(p).powi(2), p_out, p_in, 256);
     let b = 8.0 * PI * params.blood.mu * params.geometry.length;
@@ -206,7 +202,7 @@ fn table_5_1_passive_rows() {
     // the table's Q_P (Poiseuille with the outlet area, 3192.648 nL/s per mmHg) isolates
     // the wall law: A(40 mmHg) alone
     let p = passive();
-    let wall = Wall::new(&p.geometry, &p.material, p.numerics.simpson_segments);
+    let wall = Wall::new(&p.geometry, &p.material, p.numerics.rule());
     let a40 = wall_area(&wall, mmhg(40.0));
     let q_p = mmhg(1.0) * a40 * a40 / (8.0 * PI * p.blood.mu * p.geometry.length);
     println!(

@@ -157,16 +157,19 @@ pub fn win64_in(workspace: &Path, dir: &Path, features: &[&str]) -> Result<PathB
         .ok_or_else(|| format!("{} was not produced", dll.display()))
 }
 
-/// binaries/darwin64/SelfRegulatedVessel.dylib (universal x86_64 + arm64), or why not.
-pub fn darwin64(workspace: &Path, target_dir: &Path, tools_bin: &Path) -> Result<PathBuf, String> {
+/// The two macOS slices (x86_64, arm64) as (Rust target, dylib), or why not. FMI 3.0
+/// packs them as they are (`x86_64-darwin`, `aarch64-darwin`); FMI 2.0 joins them
+/// ([`universal`]).
+pub fn darwin_slices(
+    workspace: &Path,
+    target_dir: &Path,
+    tools_bin: &Path,
+) -> Result<Vec<(&'static str, PathBuf)>, String> {
     let tc = toolchain()?;
     let zigbuild = tools_bin.join("cargo-zigbuild");
     if !zigbuild.is_file() || !tools_bin.join("zig").exists() {
         return Err("no cargo-zigbuild and zig in target/tools (run scripts/setup)".into());
     }
-    let lipo = on_path("llvm-lipo")
-        .or_else(|| on_path("llvm-lipo-14"))
-        .ok_or("no llvm-lipo (Debian: llvm)")?;
     let dir = target_dir.join("cross");
     let mut slices = Vec::new();
     for (target, min_os) in [
@@ -188,12 +191,21 @@ pub fn darwin64(workspace: &Path, target_dir: &Path, tools_bin: &Path) -> Result
         if !lib.is_file() {
             return Err(format!("{} was not produced", lib.display()));
         }
-        slices.push(lib);
+        slices.push((target, lib));
     }
-    let universal = dir.join("SelfRegulatedVessel.dylib");
+    Ok(slices)
+}
+
+/// binaries/darwin64/SelfRegulatedVessel.dylib (universal x86_64 + arm64) from the
+/// slices, or why not.
+pub fn universal(slices: &[(&str, PathBuf)], target_dir: &Path) -> Result<PathBuf, String> {
+    let lipo = on_path("llvm-lipo")
+        .or_else(|| on_path("llvm-lipo-14"))
+        .ok_or("no llvm-lipo (Debian: llvm)")?;
+    let universal = target_dir.join("cross").join("SelfRegulatedVessel.dylib");
     let status = Command::new(&lipo)
         .arg("-create")
-        .args(&slices)
+        .args(slices.iter().map(|(_, lib)| lib))
         .arg("-output")
         .arg(&universal)
         .status()

@@ -1,17 +1,20 @@
 //! Builds the `SelfRegulatedVessel` cdylib in release (linked against glibc 2.17 with the
-//! tools of `scripts/setup`) and packs a reproducible `.fmu`:
+//! tools of `scripts/setup`) and packs two reproducible `.fmu`s from the same binaries
+//! (they export both the fmi2 and the fmi3 functions): the FMI 2.0 one and the FMI 3.0
+//! one, which differ in modelDescription.xml and the binaries' folder names.
 //!
 //! ```text
 //! cargo run --release -p fmu-build                 # build + pack target/fmu/SelfRegulatedVessel.fmu
+//!                                                  #          and target/fmu/fmi3/SelfRegulatedVessel.fmu
 //! cargo run --release -p fmu-build -- --check      # committed modelDescription/ equals the generated one
-//! cargo run --release -p fmu-build -- --write-xml  # refresh modelDescription/modelDescription.xml
+//! cargo run --release -p fmu-build -- --write-xml  # refresh modelDescription/{,fmi3/}modelDescription.xml
 //! ```
 
 mod cross;
 
-use self_regulated_vessel::model_description::{xml, MODEL_IDENTIFIER};
+use self_regulated_vessel::model_description::{fmi3, xml, MODEL_IDENTIFIER};
 use self_regulated_vessel::presets::{ssv, PRESETS};
-use self_regulated_vessel::variables::{markdown_table, TABLE};
+use self_regulated_vessel::variables::{fmi3 as extras, markdown_table, TABLE};
 
 /// Markers of the generated variables table in README.md.
 const README_BEGIN: &str = "<!-- variables:begin -->";
@@ -40,6 +43,34 @@ fn committed_xml() -> PathBuf {
         .join("modelDescription")
         .join("modelDescription.xml")
 }
+
+fn committed_xml3() -> PathBuf {
+    workspace()
+        .join("modelDescription")
+        .join("fmi3")
+        .join("modelDescription.xml")
+}
+
+/// The two FMUs: standard version, model description, and the FMI platform folder of
+/// each binary (FMI 2.0: linux64, win64, darwin64 universal; FMI 3.0: x86_64-linux,
+/// x86_64-windows, x86_64-darwin, aarch64-darwin, no universal binary).
+struct Flavour {
+    version: &'static str,
+    xml: fn() -> &'static str,
+    out: &'static str,
+}
+
+const FMI2: Flavour = Flavour {
+    version: "2.0",
+    xml,
+    out: "",
+};
+
+const FMI3: Flavour = Flavour {
+    version: "3.0",
+    xml: fmi3::xml,
+    out: "fmi3",
+};
 
 fn fail(msg: &str) -> ! {
     eprintln!("fmu-build: {msg}");
@@ -108,21 +139,43 @@ fn build_library() -> PathBuf {
     lib
 }
 
-/// documentation/index.html: what the FMU is and its variables (from the same table).
-fn documentation() -> String {
+/// documentation/index.html: what the FMU is and its variables (from the same table;
+/// FMI 3.0 adds its own variables).
+fn documentation(version: &str) -> String {
     let mut rows = String::new();
+    let mut row = |vr: u32, name: &str, causality: &str, unit: &str, description: &str| {
+        rows.push_str(&format!(
+            "<tr><td>{name}</td><td>{vr}</td><td>{causality}</td><td>{unit}</td><td>{description}</td></tr>\n"
+        ));
+    };
     for (vr, v) in TABLE.iter().enumerate() {
         let unit = v.unit.map_or("", |u| u.si_name());
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{vr}</td><td>{}</td><td>{unit}</td><td>{}</td></tr>\n",
-            v.name,
-            v.causality(),
-            v.description
-        ));
+        row(vr as u32, v.name, v.causality(), unit, v.description);
+    }
+    if version == FMI3.version {
+        row(
+            extras::time_vr(),
+            extras::TIME,
+            "independent",
+            "s",
+            "Simulation time",
+        );
+        let n = extras::N_NODES_DESCRIPTION;
+        row(
+            extras::n_nodes_vr(),
+            extras::N_NODES,
+            "structuralParameter",
+            "",
+            n,
+        );
+        for (i, a) in extras::NODE_ARRAYS.iter().enumerate() {
+            let unit = a.unit.map_or("", |u| u.si_name());
+            row(extras::array_vr(i), a.name, "output", unit, a.description);
+        }
     }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{MODEL_IDENTIFIER}</title></head><body>\n\
-         <h1>{MODEL_IDENTIFIER}</h1>\n<p>A self-regulated (myogenic) cerebral artery as an FMI 2.0 \
+         <h1>{MODEL_IDENTIFIER}</h1>\n<p>A self-regulated (myogenic) cerebral artery as an FMI {version} \
          Co-Simulation FMU: active hyperelastic wall, 1D compliant blood flow, optional \
          three-element Windkessel. Interface in SI. See README.md and the model cards.</p>\n\
          <table border=\"1\"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n\
@@ -130,13 +183,16 @@ fn documentation() -> String {
     )
 }
 
-/// Packs the FMU with `binaries`: (FMI platform folder and file extension, library).
-fn pack(binaries: &[(&str, PathBuf)], out: &Path) -> std::io::Result<()> {
+/// Packs the FMU of `flavour` with `binaries`: (FMI platform folder, library).
+fn pack(flavour: &Flavour, binaries: &[(&str, PathBuf)], out: &Path) -> std::io::Result<()> {
     let mut files: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), xml().as_bytes().to_vec()),
+        (
+            "modelDescription.xml".into(),
+            (flavour.xml)().as_bytes().to_vec(),
+        ),
         (
             "documentation/index.html".into(),
-            documentation().into_bytes(),
+            documentation(flavour.version).into_bytes(),
         ),
     ];
     for (platform, lib) in binaries {
@@ -177,12 +233,33 @@ fn pack(binaries: &[(&str, PathBuf)], out: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
-/// File extension of a shared library in FMI platform folder `platform` ("win64/").
+/// File extension of a shared library in FMI platform folder `platform` ("win64/",
+/// "x86_64-windows/").
 fn extension(platform: &str) -> &'static str {
     match platform {
-        "win64/" => "dll",
-        "darwin64/" => "dylib",
+        "win64/" | "x86_64-windows/" => "dll",
+        "darwin64/" | "x86_64-darwin/" | "aarch64-darwin/" => "dylib",
         _ => "so",
+    }
+}
+
+/// The FMI 3.0 platform folder of a macOS slice's Rust target.
+fn fmi3_darwin(target: &str) -> &'static str {
+    if target.starts_with("aarch64") {
+        "aarch64-darwin/"
+    } else {
+        "x86_64-darwin/"
+    }
+}
+
+/// Checks a committed model description against the generated one.
+fn check_xml(path: &Path, generated: &str) {
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    if committed != generated {
+        fail(&format!(
+            "{} differs from the generated model description: run `cargo run -p fmu-build -- --write-xml`",
+            path.display()
+        ));
     }
 }
 
@@ -195,13 +272,8 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("--check") => {
-            let committed = std::fs::read_to_string(committed_xml()).unwrap_or_default();
-            if committed != xml() {
-                fail(&format!(
-                    "{} differs from the generated model description: run `cargo run -p fmu-build -- --write-xml`",
-                    committed_xml().display()
-                ));
-            }
+            check_xml(&committed_xml(), xml());
+            check_xml(&committed_xml3(), fmi3::xml());
             for p in PRESETS {
                 let path = preset_path(p.name);
                 if std::fs::read_to_string(&path).unwrap_or_default() != ssv(p) {
@@ -211,11 +283,15 @@ fn main() {
                     ));
                 }
             }
-            println!("modelDescription.xml and the presets are up to date");
+            println!("modelDescription.xml (FMI 2.0, FMI 3.0) and the presets are up to date");
         }
         Some("--write-xml") => {
             std::fs::write(committed_xml(), xml()).unwrap_or_else(|e| fail(&e.to_string()));
             println!("wrote {}", committed_xml().display());
+            std::fs::create_dir_all(committed_xml3().parent().expect("folder"))
+                .unwrap_or_else(|e| fail(&e.to_string()));
+            std::fs::write(committed_xml3(), fmi3::xml()).unwrap_or_else(|e| fail(&e.to_string()));
+            println!("wrote {}", committed_xml3().display());
             std::fs::create_dir_all(workspace().join("presets"))
                 .unwrap_or_else(|e| fail(&e.to_string()));
             for p in PRESETS {
@@ -240,36 +316,55 @@ fn main() {
             }
         }
         None => {
-            let mut binaries = vec![("linux64/", build_library())];
+            let linux = build_library();
+            let mut binaries = vec![("linux64/", linux.clone())];
+            let mut binaries3 = vec![("x86_64-linux/", linux)];
             // FMU_PLATFORMS=linux64 builds the Linux binary only (a quick local build)
             let only_linux = std::env::var("FMU_PLATFORMS").is_ok_and(|v| v == "linux64");
             if !only_linux {
                 let ws = workspace();
-                let cross: [(&str, Result<PathBuf, String>); 2] = [
-                    ("win64/", cross::win64(&ws, &target_dir())),
-                    (
-                        "darwin64/",
-                        cross::darwin64(&ws, &target_dir(), &tools_bin()),
-                    ),
-                ];
-                for (platform, built) in cross {
-                    match built {
-                        Ok(lib) => binaries.push((platform, lib)),
-                        Err(why) => {
-                            eprintln!("fmu-build: no binaries/{platform} in the FMU: {why}")
+                match cross::win64(&ws, &target_dir()) {
+                    Ok(dll) => {
+                        binaries.push(("win64/", dll.clone()));
+                        binaries3.push(("x86_64-windows/", dll));
+                    }
+                    Err(why) => eprintln!("fmu-build: no Windows binaries in the FMUs: {why}"),
+                }
+                match cross::darwin_slices(&ws, &target_dir(), &tools_bin()) {
+                    Ok(slices) => {
+                        for (target, lib) in &slices {
+                            binaries3.push((fmi3_darwin(target), lib.clone()));
+                        }
+                        match cross::universal(&slices, &target_dir()) {
+                            Ok(lib) => binaries.push(("darwin64/", lib)),
+                            Err(why) => {
+                                eprintln!(
+                                    "fmu-build: no binaries/darwin64/ in the FMI 2.0 FMU: {why}"
+                                )
+                            }
                         }
                     }
+                    Err(why) => eprintln!("fmu-build: no macOS binaries in the FMUs: {why}"),
                 }
             }
-            let out = target_dir()
-                .join("fmu")
-                .join(format!("{MODEL_IDENTIFIER}.fmu"));
-            pack(&binaries, &out).unwrap_or_else(|e| fail(&format!("packing failed: {e}")));
-            let platforms: Vec<&str> = binaries
-                .iter()
-                .map(|(p, _)| p.trim_end_matches('/'))
-                .collect();
-            println!("{} ({})", out.display(), platforms.join(", "));
+            for (flavour, binaries) in [(&FMI2, &binaries), (&FMI3, &binaries3)] {
+                let out = target_dir()
+                    .join("fmu")
+                    .join(flavour.out)
+                    .join(format!("{MODEL_IDENTIFIER}.fmu"));
+                pack(flavour, binaries, &out)
+                    .unwrap_or_else(|e| fail(&format!("packing failed: {e}")));
+                let platforms: Vec<&str> = binaries
+                    .iter()
+                    .map(|(p, _)| p.trim_end_matches('/'))
+                    .collect();
+                println!(
+                    "{} (FMI {}: {})",
+                    out.display(),
+                    flavour.version,
+                    platforms.join(", ")
+                );
+            }
         }
         Some("--panic-probe") => {
             // a test-only win64 DLL whose fmi2SetDebugLogging panics on the category

@@ -5,7 +5,12 @@
 #[path = "../../tests/support/fmu.rs"]
 #[allow(dead_code)]
 mod fmu;
+#[path = "../../tests/support/fmu3.rs"]
+#[allow(dead_code)]
+mod fmu3;
 #[path = "../../tests/support/harness.rs"]
 mod harness;
+#[path = "../../tests/support/layer.rs"]
+mod layer;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| harness::call_sequence(data));

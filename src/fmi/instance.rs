@@ -1,19 +1,25 @@
-//! One FMU instance in safe Rust: the FMI 2.0 Co-Simulation state machine, value
-//! dispatch through the variable table, and the model. `exports` only turns C
-//! pointers into slices and strings and guards against panics.
+//! One FMU instance in safe Rust: the Co-Simulation state machine (FMI 2.0's, with FMI
+//! 3.0's Configuration Mode), value dispatch through the variable table, and the model.
+//! The C layers (`fmi2`, `fmi3`) only turn C pointers into slices and strings, guard
+//! against panics and map [`Status`] to their status type. Where the two standards
+//! differ, the instance asks its [`Api`].
 
-use super::logger::{Logger, DISCARD, ERROR, OK};
+use super::logger::{Logger, Sink, DISCARD, ERROR, OK};
+use super::status::{Api, Status};
 use crate::bounds::short as num;
 use crate::params::{ParamError, Params};
 use crate::variables::{self, Kind, Role, Variable};
 use crate::vessel::{Inputs, Outputs, Vessel, VesselError};
-use fmi_sys::fmi2::fmi2Status;
 use serde::{Deserialize, Serialize};
 
-/// FMI 2.0 Co-Simulation states (spec section 4.2.4).
+mod fmi3_values;
+
+/// Co-Simulation states (FMI 2.0 section 4.2.4; FMI 3.0 section 4.3 calls StepComplete
+/// and StepFailed Step Mode, and adds Configuration Mode, entered only through fmi3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Phase {
     Instantiated,
+    ConfigurationMode,
     InitializationMode,
     StepComplete,
     StepFailed,
@@ -27,16 +33,24 @@ use Phase::*;
 pub mod allowed {
     use super::Phase::{self, *};
     pub const SETUP: &[Phase] = &[Instantiated];
+    pub const ENTER_CONFIGURATION: &[Phase] = &[Instantiated];
+    pub const EXIT_CONFIGURATION: &[Phase] = &[ConfigurationMode];
     pub const ENTER_INIT: &[Phase] = &[Instantiated];
     pub const EXIT_INIT: &[Phase] = &[InitializationMode];
     pub const GET: &[Phase] = &[
+        ConfigurationMode,
         InitializationMode,
         StepComplete,
         StepFailed,
         Terminated,
         Error,
     ];
-    pub const SET: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+    pub const SET: &[Phase] = &[
+        Instantiated,
+        ConfigurationMode,
+        InitializationMode,
+        StepComplete,
+    ];
     pub const DO_STEP: &[Phase] = &[StepComplete, StepFailed];
     pub const TERMINATE: &[Phase] = &[StepComplete, StepFailed];
     pub const STATUS: &[Phase] = &[StepComplete, StepFailed, Terminated];
@@ -70,6 +84,8 @@ pub struct Snapshot {
 
 pub struct Instance {
     pub log: Logger,
+    /// The C API this instance serves.
+    pub api: Api,
     pub phase: Phase,
     params: Params,
     inputs: Inputs,
@@ -162,9 +178,10 @@ fn param_error_text(e: &ParamError) -> String {
 }
 
 impl Instance {
-    pub fn new(log: Logger) -> Instance {
+    pub fn new(log: Logger, api: Api) -> Instance {
         Instance {
             log,
+            api,
             phase: Instantiated,
             params: Params::default(),
             inputs: Inputs::default(),
@@ -177,7 +194,7 @@ impl Instance {
     }
 
     /// Refuse a call outside its states, with a logged reason.
-    pub fn check(&self, call: &str, states: &[Phase]) -> Result<(), fmi2Status> {
+    pub fn check(&self, call: &str, states: &[Phase]) -> Result<(), Status> {
         if states.contains(&self.phase) {
             Ok(())
         } else {
@@ -189,7 +206,7 @@ impl Instance {
         }
     }
 
-    fn fail(&self, call: &str, why: &str) -> fmi2Status {
+    fn fail(&self, call: &str, why: &str) -> Status {
         self.log.error(&format!("{call}: {why}"));
         ERROR
     }
@@ -200,28 +217,29 @@ impl Instance {
         tolerance: Option<f64>,
         start_time: f64,
         stop: Option<f64>,
-    ) -> fmi2Status {
-        if let Err(s) = self.check("fmi2SetupExperiment", allowed::SETUP) {
+    ) -> Status {
+        let call = self.api.setup_call();
+        if let Err(s) = self.check(&call, allowed::SETUP) {
             return s;
         }
         if let Some(tol) = tolerance {
             if !(1e-12..1.0).contains(&tol) {
                 return self.fail(
-                    "fmi2SetupExperiment",
+                    &call,
                     &format!("tolerance {} must be in [1e-12, 1)", num(tol)),
                 );
             }
         }
         if !start_time.is_finite() {
             return self.fail(
-                "fmi2SetupExperiment",
+                &call,
                 &format!("startTime {} is not finite", num(start_time)),
             );
         }
         if let Some(stop) = stop {
             if stop.is_nan() || stop < start_time {
                 return self.fail(
-                    "fmi2SetupExperiment",
+                    &call,
                     &format!(
                         "stopTime {} is before startTime {}",
                         num(stop),
@@ -236,8 +254,11 @@ impl Instance {
         OK
     }
 
-    pub fn enter_initialization(&mut self) -> fmi2Status {
-        if let Err(s) = self.check("fmi2EnterInitializationMode", allowed::ENTER_INIT) {
+    pub fn enter_initialization(&mut self) -> Status {
+        if let Err(s) = self.check(
+            &self.api.call("EnterInitializationMode"),
+            allowed::ENTER_INIT,
+        ) {
             return s;
         }
         self.phase = InitializationMode;
@@ -264,14 +285,15 @@ impl Instance {
         Ok(())
     }
 
-    pub fn exit_initialization(&mut self) -> fmi2Status {
-        if let Err(s) = self.check("fmi2ExitInitializationMode", allowed::EXIT_INIT) {
+    pub fn exit_initialization(&mut self) -> Status {
+        let call = self.api.call("ExitInitializationMode");
+        if let Err(s) = self.check(&call, allowed::EXIT_INIT) {
             return s;
         }
         if self.vessel.is_none() {
             if let Err(e) = self.solve_initial_state() {
                 self.phase = Error;
-                return self.fail("fmi2ExitInitializationMode", &e);
+                return self.fail(&call, &e);
             }
         }
         self.phase = StepComplete;
@@ -280,8 +302,8 @@ impl Instance {
         OK
     }
 
-    pub fn terminate(&mut self) -> fmi2Status {
-        if let Err(s) = self.check("fmi2Terminate", allowed::TERMINATE) {
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.check(&self.api.call("Terminate"), allowed::TERMINATE) {
             return s;
         }
         self.phase = Terminated;
@@ -289,46 +311,48 @@ impl Instance {
         OK
     }
 
-    pub fn reset(&mut self) -> fmi2Status {
-        let log = std::mem::replace(
-            &mut self.log,
-            Logger::new(None, std::ptr::null_mut(), "", false),
-        );
-        *self = Instance::new(log);
+    pub fn reset(&mut self) -> Status {
+        let log = std::mem::replace(&mut self.log, Logger::new(Sink::None, "", false));
+        *self = Instance::new(log, self.api);
         self.log
             .event("reset to the instantiated state with default values");
         OK
     }
 
-    /// Outputs, solving the initial steady state on demand in initialisation mode.
-    fn outputs(&mut self, call: &str) -> Result<Outputs, fmi2Status> {
+    /// The model, solving the initial steady state on demand in initialisation mode.
+    fn built_vessel(&mut self, call: &str) -> Result<&Vessel, Status> {
         if self.vessel.is_none() {
             if let Err(e) = self.solve_initial_state() {
                 return Err(self.fail(call, &e));
             }
         }
-        Ok(self.vessel.as_ref().expect("vessel built").outputs())
+        Ok(self.vessel.as_ref().expect("vessel built"))
+    }
+
+    /// Outputs, solving the initial steady state on demand in initialisation mode.
+    fn outputs(&mut self, call: &str) -> Result<Outputs, Status> {
+        self.built_vessel(call).map(Vessel::outputs)
     }
 
     /// The variable behind `vr`, if it exists and is of `kind` (else a logged error).
-    fn typed_variable(
-        &self,
-        call: &str,
-        vr: u32,
-        kind: Kind,
-    ) -> Result<&'static Variable, fmi2Status> {
+    fn typed_variable(&self, call: &str, vr: u32, kind: Kind) -> Result<&'static Variable, Status> {
         match variable(vr) {
             Ok(v) if v.kind == kind => Ok(v),
             Ok(v) => Err(self.fail(
                 call,
-                &format!("`{}` (vr {vr}) is {:?}, not {kind:?}", v.name, v.kind),
+                &format!(
+                    "`{}` (vr {vr}) is {}, not {}",
+                    v.name,
+                    self.api.type_name(v.kind),
+                    self.api.type_name(kind)
+                ),
             )),
             Err(e) => Err(self.fail(call, &e)),
         }
     }
 
     /// Read variables of `kind` as f64 (SI for Reals, 0/1 for Booleans).
-    pub fn get(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+    pub fn get(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> Status {
         if let Err(s) = self.check(call, allowed::GET) {
             return s;
         }
@@ -358,7 +382,7 @@ impl Instance {
 
     /// Write variables of `kind` (SI for Reals, 0/1 for Booleans). All or nothing: on
     /// any invalid value nothing changes.
-    pub fn set(&mut self, call: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> fmi2Status {
+    pub fn set(&mut self, call: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
         }
@@ -377,10 +401,17 @@ impl Instance {
             let cgs = value / v.si_per_cgs();
             match v.role {
                 Role::Parameter { set, .. } => {
-                    if !matches!(self.phase, Instantiated | InitializationMode) {
+                    if !matches!(
+                        self.phase,
+                        Instantiated | ConfigurationMode | InitializationMode
+                    ) {
                         return self.fail(
                             call,
-                            &format!("parameter `{}` is fixed: it can only be set before fmi2ExitInitializationMode", v.name),
+                            &format!(
+                                "parameter `{}` is fixed: it can only be set before {}",
+                                v.name,
+                                self.api.call("ExitInitializationMode")
+                            ),
                         );
                     }
                     set(&mut params, cgs);
@@ -448,8 +479,15 @@ impl Instance {
     }
 
     /// fmi2GetString / fmi2SetString: this FMU has no String variables.
-    pub fn strings(&self, call: &str, vrs: &[u32]) -> fmi2Status {
-        let states = if call == "fmi2GetString" {
+    pub fn strings(&self, call: &str, vrs: &[u32]) -> Status {
+        self.absent_type(call, "String", vrs)
+    }
+
+    /// Getters and setters of a value type the FMU has no variables of (String; in FMI
+    /// 3.0 also Float32, the other integer types, Binary, Clock): nothing to read or
+    /// write, so any value reference is refused with its actual type.
+    pub fn absent_type(&self, call: &str, type_name: &str, vrs: &[u32]) -> Status {
+        let states = if call.contains("Get") {
             allowed::GET
         } else {
             allowed::SET
@@ -459,24 +497,31 @@ impl Instance {
         }
         match vrs.first() {
             None => OK,
-            Some(vr) => match variable(*vr) {
-                Ok(v) => self.fail(
+            Some(vr) => match (self.api, variables::fmi3::extra(*vr), variable(*vr)) {
+                (Api::Fmi3, Some(e), _) => self.fail(
                     call,
-                    &format!("`{}` (vr {vr}) is {:?}, not String", v.name, v.kind),
+                    &format!(
+                        "`{}` (vr {vr}) is {}, not {type_name}",
+                        fmi3_values::name(e),
+                        fmi3_values::type_name(e)
+                    ),
                 ),
-                Err(e) => self.fail(call, &e),
+                (_, _, Ok(v)) => self.fail(
+                    call,
+                    &format!(
+                        "`{}` (vr {vr}) is {}, not {type_name}",
+                        v.name,
+                        self.api.type_name(v.kind)
+                    ),
+                ),
+                (_, _, Err(e)) => self.fail(call, &e),
             },
         }
     }
 
     /// fmi2SetRealInputDerivatives: first-order derivatives of Real inputs, applied
     /// over the next step (canInterpolateInputs).
-    pub fn set_input_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &[f64],
-    ) -> fmi2Status {
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         let call = "fmi2SetRealInputDerivatives";
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
@@ -514,8 +559,8 @@ impl Instance {
         OK
     }
 
-    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
-        let call = "fmi2DoStep";
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        let call = &self.api.call("DoStep");
         if let Err(s) = self.check(call, allowed::DO_STEP) {
             return s;
         }
@@ -539,16 +584,21 @@ impl Instance {
                 &format!("communicationStepSize {} must be finite and > 0", num(h)),
             );
         }
-        let (ts, hs, nows) = (num(t), num(h), num(now));
+        // the numbers as text only where a message is written (formatting them costs
+        // more than a small vessel's step)
+        let (ts, hs, nows) = (|| num(t), || num(h), || num(now));
         if let Some(stop) = self.stop_time {
             let end = now + h;
             if end > stop + 1e-9 * stop.abs().max(h).max(1.0) {
                 return self.fail(
                     call,
                     &format!(
-                        "the step from t = {ts} s by {hs} s ends at {} s, past the stopTime {} s set by fmi2SetupExperiment",
+                        "the step from t = {} s by {} s ends at {} s, past the stopTime {} s set by {}",
+                        ts(),
+                        hs(),
                         num(end),
-                        num(stop)
+                        num(stop),
+                        self.api.setup_call()
                     ),
                 );
             }
@@ -562,7 +612,10 @@ impl Instance {
         if let Some(e) = too_many {
             self.phase = StepFailed;
             self.log.discard(&format!(
-                "{call}: step from t = {ts} s by {hs} s discarded, state kept at t = {nows} s: {e}: retry with a smaller communicationStepSize"
+                "{call}: step from t = {} s by {} s discarded, state kept at t = {} s: {e}: retry with a smaller communicationStepSize",
+                ts(),
+                hs(),
+                nows()
             ));
             return DISCARD;
         }
@@ -571,12 +624,16 @@ impl Instance {
             Some(tol) => vessel
                 .step_adaptive(h, &self.inputs, &self.rates, tol)
                 .map(|st| {
-                    self.log.step_statistics(&format!(
-                        "{call}: t = {ts} s by {hs} s in {} internal steps ({} rejected), last dt = {} s",
-                        st.accepted,
-                        st.rejected,
-                        num(st.last_dt)
-                    ))
+                    self.log.step_statistics(|| {
+                        format!(
+                            "{call}: t = {} s by {} s in {} internal steps ({} rejected), last dt = {} s",
+                            ts(),
+                            hs(),
+                            st.accepted,
+                            st.rejected,
+                            num(st.last_dt)
+                        )
+                    })
                 }),
         };
         match stepped {
@@ -595,7 +652,10 @@ impl Instance {
                     format!("; at the step end: {}", inputs_text(&end))
                 };
                 self.log.discard(&format!(
-                    "{call}: step from t = {ts} s by {hs} s discarded, state kept at t = {nows} s: {e} (inputs: {}{ramp})",
+                    "{call}: step from t = {} s by {} s discarded, state kept at t = {} s: {e} (inputs: {}{ramp})",
+                    ts(),
+                    hs(),
+                    nows(),
                     inputs_text(&self.inputs)
                 ));
                 DISCARD

@@ -1,15 +1,30 @@
-//! The master's logger callback, with the log categories of modelDescription.xml.
+//! The master's logger callback (FMI 2.0's variadic `fmi2CallbackLogger` or FMI 3.0's
+//! `fmi3LogMessageCallback`), with the log categories of modelDescription.xml.
 
+use super::status::Status;
+pub use super::status::{DISCARD, ERROR, FATAL, OK, WARNING};
 use crate::model_description::LOG_CATEGORIES;
-use fmi_sys::fmi2::*;
+use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use fmi_sys::fmi3::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 use std::ffi::CString;
 
-/// fmi2Status values by name, for readability.
-pub const OK: fmi2Status = fmi2Status_fmi2OK;
-pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
-pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
-pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
+/// Where messages go: the callback of the API the instance was created through.
+#[derive(Clone, Copy)]
+pub enum Sink {
+    None,
+    Fmi2(fmi2CallbackLogger, fmi2ComponentEnvironment),
+    Fmi3(fmi3LogMessageCallback, fmi3InstanceEnvironment),
+}
+
+impl Sink {
+    fn is_some(&self) -> bool {
+        match self {
+            Sink::None => false,
+            Sink::Fmi2(cb, _) => cb.is_some(),
+            Sink::Fmi3(cb, _) => cb.is_some(),
+        }
+    }
+}
 
 /// The categories the FMU logs under (declared in [`LOG_CATEGORIES`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -62,8 +77,7 @@ const LOG_ALL: &str = "logAll";
 const STATUS_REPORTS: [Category; 2] = [Category::Error, Category::Fatal];
 
 pub struct Logger {
-    callback: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
+    sink: Sink,
     name: CString,
     /// Which categories reach the master (index as LOG_CATEGORIES; the `logAll` entry is
     /// unused; one spare entry for an undeclared category, never used).
@@ -78,19 +92,13 @@ fn c_string(s: &str) -> CString {
 impl Logger {
     /// `on` (fmi2Instantiate's loggingOn) switches the debug categories; errors and fatal
     /// errors are reported from the start (as the Reference FMUs do).
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        env: fmi2ComponentEnvironment,
-        name: &str,
-        on: bool,
-    ) -> Self {
+    pub fn new(sink: Sink, name: &str, on: bool) -> Self {
         let mut enabled = [on; LOG_CATEGORIES.len() + 1];
         for c in STATUS_REPORTS {
             enabled[c.index()] = true;
         }
         Logger {
-            callback,
-            env,
+            sink,
             name: c_string(name),
             enabled,
         }
@@ -147,28 +155,35 @@ impl Logger {
 
     /// Whether a message of `category` reaches the master.
     pub fn wants(&self, category: Category) -> bool {
-        self.callback.is_some() && self.enabled[category.index()]
+        self.sink.is_some() && self.enabled[category.index()]
     }
 
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        let Some(cb) = self.callback else { return };
+    pub fn log(&self, status: Status, category: Category, message: &str) {
         if !self.wants(category) {
             return;
         }
         let cat = c_string(category.name());
         let msg = c_string(message);
-        // SAFETY: the callback is the master's fmi2CallbackLogger; the message is passed
-        // as the argument of a "%s" format, never as a format itself.
-        unsafe {
-            cb(
-                self.env,
-                self.name.as_ptr(),
-                status,
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            )
-        };
+        match self.sink {
+            Sink::None => {}
+            // SAFETY: the callback is the master's fmi2CallbackLogger; the message is
+            // passed as the argument of a "%s" format, never as a format itself.
+            Sink::Fmi2(Some(cb), env) => unsafe {
+                cb(
+                    env,
+                    self.name.as_ptr(),
+                    status.fmi2(),
+                    cat.as_ptr(),
+                    c"%s".as_ptr(),
+                    msg.as_ptr(),
+                )
+            },
+            // SAFETY: the master's fmi3LogMessageCallback; the message is plain text.
+            Sink::Fmi3(Some(cb), env) => unsafe {
+                cb(env, status.fmi3(), cat.as_ptr(), msg.as_ptr())
+            },
+            Sink::Fmi2(None, _) | Sink::Fmi3(None, _) => {}
+        }
     }
 
     pub fn event(&self, message: &str) {
@@ -179,8 +194,11 @@ impl Logger {
         self.log(ERROR, Category::Error, message);
     }
 
-    pub fn step_statistics(&self, message: &str) {
-        self.log(OK, Category::StepStatistics, message);
+    /// The message is made only if the category is logged.
+    pub fn step_statistics(&self, message: impl FnOnce() -> String) {
+        if self.wants(Category::StepStatistics) {
+            self.log(OK, Category::StepStatistics, &message());
+        }
     }
 
     pub fn discard(&self, message: &str) {
@@ -222,7 +240,7 @@ mod tests {
 
     #[test]
     fn debug_logging_follows_the_standard() {
-        let mut l = Logger::new(None, std::ptr::null_mut(), "x", false);
+        let mut l = Logger::new(Sink::None, "x", false);
         assert_eq!(on(&l), ["logStatusError", "logStatusFatal"]);
         l.set_debug_logging(true, &[]).unwrap();
         assert_eq!(on(&l).len(), Category::ALL.len());

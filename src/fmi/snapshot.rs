@@ -1,7 +1,8 @@
 //! FMU state serialization: a versioned, checksummed byte format.
 //!
 //! Layout: magic `SRVFMUST` (8 bytes), format version (u32 LE), payload length (u64 LE),
-//! payload (JSON of [`Envelope`]: the GUID of the build that wrote it and the
+//! payload (JSON of [`Envelope`]: the GUID (FMI 2.0) or instantiationToken (FMI 3.0) of
+//! the build and interface that wrote it, and the
 //! [`Snapshot`], floats written to round-trip exactly), FNV-1a-64 of the payload (u64 LE).
 //! Foreign, truncated or corrupted bytes, and states of another build (GUID), are
 //! rejected; a state that does not fit its parameters is rejected by [`check_state`].
@@ -10,7 +11,6 @@
 //! (version 1 states lack them; read with defaults they would be empty).
 
 use super::instance::Snapshot;
-use crate::model_description::guid;
 use crate::params::{Params, ToneMode};
 use crate::vessel::State;
 use serde::{Deserialize, Serialize};
@@ -33,9 +33,10 @@ struct Envelope<S> {
     snapshot: S,
 }
 
-pub fn serialize(s: &Snapshot) -> Vec<u8> {
+/// The bytes of `s`, stamped with `token` (the writing interface's GUID or token).
+pub fn serialize(s: &Snapshot, token: &str) -> Vec<u8> {
     let envelope = Envelope {
-        guid: guid().to_string(),
+        guid: token.to_string(),
         snapshot: s,
     };
     let payload = serde_json::to_vec(&envelope).expect("snapshot serializes");
@@ -48,7 +49,8 @@ pub fn serialize(s: &Snapshot) -> Vec<u8> {
     out
 }
 
-pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+/// A snapshot from `bytes`, written by the interface whose GUID or token is `token`.
+pub fn deserialize(bytes: &[u8], token: &str) -> Result<Snapshot, String> {
     if bytes.len() < HEADER + 8 || &bytes[..8] != MAGIC {
         return Err("not a SelfRegulatedVessel FMU state (bad magic or too short)".into());
     }
@@ -72,11 +74,10 @@ pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
     }
     let envelope: Envelope<Snapshot> = serde_json::from_slice(payload)
         .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
-    if envelope.guid != guid() {
+    if envelope.guid != token {
         return Err(format!(
-            "FMU state was saved by another build of this FMU (GUID {}, this binary is {})",
-            envelope.guid,
-            guid()
+            "FMU state was saved by another build of this FMU (GUID {}, this binary is {token})",
+            envelope.guid
         ));
     }
     Ok(envelope.snapshot)

@@ -85,8 +85,8 @@ pub enum VesselError {
 pub const MAX_SUBSTEPS: f64 = 1e6;
 
 /// Initial sliding ū of the steady-state solve and of nodes without active stress
-/// (ch. 4.2.2: ū = 10⁻³).
-pub const U_INITIAL: f64 = 1e-3;
+/// (ch. 4.2.2: ū = 10⁻³), the rest sliding of the relaxed lattice.
+pub const U_INITIAL: f64 = crate::chemomech::U_REST;
 
 /// Boundary pressures [dyn/cm²] (absolute; the wall carries P − p_ext) and the
 /// pharmacological conditions (switchable at any communication point).
@@ -216,7 +216,7 @@ pub struct Outputs {
 
 /// The instance state: everything a step reads and writes (cheap to clone, so a failed
 /// step can be undone and an FMU state saved).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct State {
     pub time: f64,
     pub p: Vec<f64>,
@@ -251,6 +251,58 @@ pub struct State {
     pub a_rate: Vec<f64>,
 }
 
+// Clone by hand for `clone_from`, which reuses the vectors' memory (the backup of every
+// step, [`Vessel::step`], allocates nothing). The pattern names every field without `..`,
+// so a new field does not compile until it is copied here too.
+impl Clone for State {
+    fn clone(&self) -> Self {
+        let mut s = State::default();
+        s.clone_from(self);
+        s
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        let State {
+            time,
+            p,
+            q,
+            a,
+            c,
+            r_inner,
+            r_outer,
+            p_ext,
+            a_prev,
+            q_prev,
+            dt_prev,
+            dt_next,
+            p_z,
+            wk,
+            inputs,
+            xi,
+            sliding,
+            a_rate,
+        } = source;
+        self.time = *time;
+        self.p.clone_from(p);
+        self.q.clone_from(q);
+        self.a.clone_from(a);
+        self.c.clone_from(c);
+        self.r_inner.clone_from(r_inner);
+        self.r_outer.clone_from(r_outer);
+        self.p_ext = *p_ext;
+        self.a_prev.clone_from(a_prev);
+        self.q_prev.clone_from(q_prev);
+        self.dt_prev = *dt_prev;
+        self.dt_next = *dt_next;
+        self.p_z = *p_z;
+        self.wk = *wk;
+        self.inputs = *inputs;
+        self.xi.clone_from(xi);
+        self.sliding.clone_from(sliding);
+        self.a_rate.clone_from(a_rate);
+    }
+}
+
 /// One self-regulated vessel.
 #[derive(Debug, Clone)]
 pub struct Vessel {
@@ -260,6 +312,8 @@ pub struct Vessel {
     wall: Wall,
     seg: Segment,
     state: State,
+    /// The state before the current step (restored if it fails); kept to reuse its memory.
+    backup: State,
 }
 
 /// A step of length `h` (finite, > 0) whose inputs are admissible at both ends (the
@@ -286,11 +340,7 @@ impl Vessel {
     pub fn new(params: Params) -> Result<Vessel, VesselError> {
         params.validate()?;
         let n = params.numerics.n_elements as usize;
-        let wall = Wall::new(
-            &params.geometry,
-            &params.material,
-            params.numerics.simpson_segments,
-        );
+        let wall = Wall::new(&params.geometry, &params.material, params.numerics.rule());
         let seg = Segment {
             n_elements: n,
             dz: params.geometry.length / n as f64,
@@ -345,6 +395,7 @@ impl Vessel {
             wk: params.windkessel.per_vessel(params.n_parallel),
             wall,
             seg,
+            backup: state.clone(),
             state,
         })
     }
@@ -545,13 +596,13 @@ impl Vessel {
     pub fn step(&mut self, h: f64, start: &Inputs, rate: &Inputs) -> Result<(), VesselError> {
         check_step(h, start, rate)?;
         let k = self.substeps(h)?;
-        let backup = self.state.clone();
+        self.backup.clone_from(&self.state);
         let dt = h / k;
         let t0 = self.state.time;
         for i in 1..=k as u64 {
             let bc = start.advanced(rate, i as f64 * dt);
             if let Err(e) = self.substep(dt, &bc) {
-                self.state = backup;
+                std::mem::swap(&mut self.state, &mut self.backup);
                 return Err(e);
             }
         }

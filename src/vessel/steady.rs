@@ -307,15 +307,12 @@ impl Vessel {
                 .zip(&q)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-            // After stagnation (every regular case converges in < 200 iterations), accept the
-            // roundoff floor of Q = K P − f: relative error ~ ε P/ΔP, which exceeds 1e-11 at
-            // high pressure with a small drop (1000 mmHg, ΔP = 0.1 mmHg).
+            // Accept the roundoff floor of an element's flow Q = K P − f: relative error
+            // ~ ε P/ΔP_element, ΔP_element = ΔP/N, which exceeds 1e-11 at high pressure with
+            // a small drop (1000 mmHg, ΔP = 0.1 mmHg) and on fine grids (N = 1000 at 60 mmHg,
+            // ΔP = 1 mmHg: 1.3e-11, where the iteration stagnated until its cap).
             let dp_drop = (inputs.p_in - p_end).abs().max(1e-300);
-            let q_tol = if it < 500 {
-                1e-11
-            } else {
-                1e-11f64.max(64.0 * f64::EPSILON * scale / dp_drop)
-            };
+            let q_tol = 1e-11f64.max(64.0 * f64::EPSILON * scale * n as f64 / dp_drop);
             if dp <= 1e-13 * scale && dq <= q_tol * qs {
                 // confirm with full scans: the warm-started roots are the ones a full scan
                 // selects (else iterate on from the full scans' roots)
@@ -383,5 +380,41 @@ impl Vessel {
             x_prev: x,
         };
         st.inputs = *inputs;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::units::mmhg;
+
+    #[test]
+    fn fine_grids_reach_the_steady_state_directly() {
+        // 1000 elements at 60 mmHg, ΔP = 1 mmHg: an element's flow carries a roundoff floor
+        // of ε P/ΔP_element ≈ 1.3e-11, above the 1e-11 test; the direct solve must accept
+        // it rather than stagnate until its cap (model card §7). Its flow agrees with the
+        // default grid's to the spatial discretisation error.
+        let inputs = Inputs {
+            p_in: mmhg(61.0),
+            p_out: mmhg(60.0),
+            ..Inputs::default()
+        };
+        for active in [false, true] {
+            let flow = |n: u32| {
+                let mut p = Params {
+                    active,
+                    ..Params::default()
+                };
+                p.numerics.n_elements = n;
+                let mut v = Vessel::new(p).unwrap();
+                v.steady_direct(&inputs).expect("direct steady solve");
+                let q = &v.state().q;
+                assert!(q.iter().all(|x| (x - q[0]).abs() <= 1e-8 * q[0]), "n {n}");
+                q[0]
+            };
+            let (fine, coarse) = (flow(1000), flow(10));
+            assert!((fine - coarse).abs() <= 1e-6 * coarse, "{fine} vs {coarse}");
+        }
     }
 }

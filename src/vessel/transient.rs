@@ -3,18 +3,22 @@
 //! filament sliding together per node, C_A at frozen sliding, repeated for the passes.
 
 use super::{Inputs, Vessel, VesselError};
-use crate::chemomech::{self, ActiveInputs, BeActive, FrozenActive, SlidingState};
+use crate::chemomech::{self, ActiveInputs, BeActive, SlidingState};
 use crate::fluid::{Bdf, NodeHist, NodeLin};
 use crate::params::ToneMode;
 use crate::signalling;
 use crate::wall::WallState;
 use crate::windkessel::WkHistory;
 
+/// Per node: the wall states, the sliding states and the active stresses σθ,a (empty for
+/// the passive wall) of one step.
+type NodeSteps = (Vec<WallState>, Vec<SlidingState>, Vec<f64>);
+
 impl Vessel {
     /// One backward-Euler step of node `node`: the wall area and ū solved together for
     /// transmural pressure `p` (the wall's Newton on r_i with ū = ū_BE(λθ) at each trial
     /// and the consistent tangent), then C_A at frozen ū. Returns the wall state (dP/dr_i at
-    /// frozen ū) and the new sliding state.
+    /// frozen ū), the new sliding state and its active stress σθ,a.
     fn step_node(
         &self,
         node: usize,
@@ -23,33 +27,22 @@ impl Vessel {
         inputs: ActiveInputs,
         old: &SlidingState,
         dt: f64,
-    ) -> Result<(WallState, SlidingState), VesselError> {
-        let be = BeActive {
-            params: self.params.chemo,
-            inputs,
-            old: *old,
-            dt,
-        };
+    ) -> Result<(WallState, SlidingState, f64), VesselError> {
+        let be = BeActive::new(self.params.chemo, inputs, *old, dt);
         let w = self
             .wall
             .solve(p, guess, &be)
             .map_err(|source| VesselError::Wall { node, source })?;
-        let u = be.sliding(w.lambda_mid);
-        if !u.is_finite() {
-            return Err(VesselError::Active {
+        let solution = be
+            .solution(w.lambda_mid)
+            .map_err(|reason| VesselError::Active {
                 node,
-                reason: format!("sliding update failed at λθ = {}", w.lambda_mid),
-            });
-        }
+                reason: format!("sliding update failed at λθ = {}: {reason}", w.lambda_mid),
+            })?;
+        let u = solution.u;
         // C_A at frozen ū: same σθ,a (same ū), the frozen slope instead of the consistent
         // tangent of the backward-Euler solve
-        let frozen = FrozenActive {
-            params: self.params.chemo,
-            inputs,
-            u,
-        };
-        let lambda = w.lambda_mid;
-        let d_dsigma = frozen.stress(lambda).1 - be.stress_at(lambda, u).1;
+        let d_dsigma = -solution.tangent_change(&self.params.chemo);
         let ws = self.wall.with_active_slope_changed(&w, d_dsigma);
         Ok((
             ws,
@@ -57,6 +50,7 @@ impl Vessel {
                 u,
                 lambda: ws.lambda_mid,
             },
+            solution.stress(&self.params.chemo).0,
         ))
     }
 
@@ -86,15 +80,18 @@ impl Vessel {
         xi
     }
 
-    /// Wall (and, when active, sliding) step at every node for pressures `p`.
+    /// Wall (and, when active, sliding) step at every node for pressures `p`, from the
+    /// inner radii `guess`, with the chemo-mechanical inputs `inputs` (one per signalling
+    /// state: one in inlet tone mode). Returns the walls, the sliding states and the
+    /// active stresses (none for the passive wall).
     fn step_walls(
         &self,
         p: &[f64],
         p_ext: f64,
         guess: &[f64],
-        xi: &[signalling::State],
+        inputs: &[ActiveInputs],
         dt: f64,
-    ) -> Result<(Vec<WallState>, Vec<SlidingState>), VesselError> {
+    ) -> Result<NodeSteps, VesselError> {
         let st = &self.state;
         if !self.params.active {
             let walls = self.solve_walls(p, p_ext, guess)?;
@@ -106,17 +103,24 @@ impl Vessel {
                     lambda: w.lambda_mid,
                 })
                 .collect();
-            return Ok((walls, sliding));
+            return Ok((walls, sliding, Vec::new()));
         }
         let mut walls = Vec::with_capacity(p.len());
         let mut sliding = Vec::with_capacity(p.len());
+        let mut sigma = Vec::with_capacity(p.len());
         for (j, (&pj, &g)) in p.iter().zip(guess).enumerate() {
-            let inp = self.active_inputs(Self::xi_at(xi, j));
-            let (w, sl) = self.step_node(j, pj - p_ext, g, inp, &st.sliding[j], dt)?;
+            let inp = *Self::xi_at(inputs, j);
+            let (w, sl, s) = self.step_node(j, pj - p_ext, g, inp, &st.sliding[j], dt)?;
             walls.push(w);
             sliding.push(sl);
+            sigma.push(s);
         }
-        Ok((walls, sliding))
+        Ok((walls, sliding, sigma))
+    }
+
+    /// The chemo-mechanical inputs of each signalling state.
+    fn inputs_of(&self, xi: &[signalling::State]) -> Vec<ActiveInputs> {
+        xi.iter().map(|x| self.active_inputs(x)).collect()
     }
 
     /// One internal step of length `dt` to boundary pressures `bc` (at the step's end).
@@ -150,24 +154,35 @@ impl Vessel {
                 p: st.p[j] + shift,
             })
             .collect();
-        let mut guess = st.r_inner.clone();
+        let inputs = self.inputs_of(&xi);
         let mut result = None;
         for _ in 0..self.params.numerics.picard_passes {
-            // (2) fluid with A, C_A of the latest iterate; (3) wall + sliding; (4) C_A
+            // (2) fluid with A, C_A of the latest iterate; (3) wall + sliding from the
+            // area the fluid's linearisation predicts, A + C_A ΔP; (4) C_A
             let (p, q, p_z) = self.solve_pass(&bdf, &lin, &hist, bc)?;
-            let (walls, sliding) = self.step_walls(&p, bc.p_ext, &guess, &xi, dt)?;
+            let guess: Vec<f64> = lin
+                .iter()
+                .zip(&p)
+                .map(|(l, &pj)| ((l.a + l.c * (pj - l.p)) / std::f64::consts::PI).sqrt())
+                .collect();
+            let (walls, sliding, sigma) = self.step_walls(&p, bc.p_ext, &guess, &inputs, dt)?;
             lin = Self::linearisation(&p, &q, &walls);
-            guess = walls.iter().map(|w| w.r_inner).collect();
-            result = Some((p, q, p_z, walls, sliding));
+            result = Some((p, q, p_z, walls, sliding, sigma));
         }
-        let (p, q, p_z, walls, sliding) = result.expect("at least one pass");
-        let a_rate = self.active_area_rate(&walls, &sliding, &xi, dt);
+        let (p, q, p_z, walls, sliding, sigma) = result.expect("at least one pass");
+        let a_rate = self.active_area_rate(&walls, &sigma, dt);
         let st = &mut self.state;
-        st.a_prev = std::mem::replace(&mut st.a, walls.iter().map(|w| w.area()).collect());
+        // in place, into the vectors' memory
+        let fill = |v: &mut Vec<f64>, f: fn(&WallState) -> f64| {
+            v.clear();
+            v.extend(walls.iter().map(f));
+        };
+        std::mem::swap(&mut st.a_prev, &mut st.a);
+        fill(&mut st.a, WallState::area);
         st.q_prev = std::mem::replace(&mut st.q, q);
-        st.c = walls.iter().map(|w| w.compliance()).collect();
-        st.r_inner = guess;
-        st.r_outer = walls.iter().map(|w| w.r_outer).collect();
+        fill(&mut st.c, WallState::compliance);
+        fill(&mut st.r_inner, |w| w.r_inner);
+        fill(&mut st.r_outer, |w| w.r_outer);
         st.p = p;
         st.p_ext = bc.p_ext;
         st.dt_prev = Some(dt);
@@ -191,32 +206,27 @@ impl Vessel {
     /// linearisation A^n + C_A ΔP misses the tone's own volume change, and BDF2 then
     /// sees −½ of that rate instead of all of it (a mass defect that does not vanish
     /// with Δt; `tests/pulsatile.rs`).
-    fn active_area_rate(
-        &self,
-        walls: &[WallState],
-        sliding: &[SlidingState],
-        xi: &[signalling::State],
-        dt: f64,
-    ) -> Vec<f64> {
+    /// `sigma`: the step's new σθ,a per node (at the walls' stretch); the old one at that
+    /// stretch is the last step's ū and inputs.
+    fn active_area_rate(&self, walls: &[WallState], sigma: &[f64], dt: f64) -> Vec<f64> {
         let st = &self.state;
-        if !self.params.active || st.sliding.len() != walls.len() {
+        if !self.params.active || st.sliding.len() != walls.len() || sigma.len() != walls.len() {
             return vec![0.0; walls.len()];
         }
         // one set of chemo-mechanical inputs per signalling state (one in inlet mode)
-        let inputs = |xi: &[signalling::State]| -> Vec<ActiveInputs> {
-            xi.iter().map(|x| self.active_inputs(x)).collect()
-        };
-        let (new, old) = (inputs(xi), inputs(&st.xi));
-        let sigma = |inp: &[ActiveInputs], j: usize, u: f64, lambda: f64| {
-            chemomech::active_cauchy(&self.params.chemo, lambda, u, Self::xi_at(inp, j))
-        };
+        let old = self.inputs_of(&st.xi);
         walls
             .iter()
             .enumerate()
             .map(|(j, w)| {
                 let lambda = w.lambda_mid;
-                let d_sigma =
-                    sigma(&new, j, sliding[j].u, lambda) - sigma(&old, j, st.sliding[j].u, lambda);
+                let before = chemomech::active_cauchy(
+                    &self.params.chemo,
+                    lambda,
+                    st.sliding[j].u,
+                    Self::xi_at(&old, j),
+                );
+                let d_sigma = sigma[j] - before;
                 let rate = -w.compliance() * (w.r_outer / w.r_inner).ln() * d_sigma / dt;
                 if rate.is_finite() {
                     rate

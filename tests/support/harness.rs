@@ -1,6 +1,7 @@
 //! Fuzz drivers shared by the cargo-fuzz targets (`fuzz/`) and their regression replay
 //! (`tests/bounded_work.rs`): a byte string is decoded into FMI calls made through the
-//! exported C functions. A driver fails (panics) when a call returns `fmi2Fatal` (an
+//! exported C functions of either layer ([`Layer`]: fmi2 through [`Fmu`], fmi3 through
+//! [`Fmu3`]). A driver fails (panics) when a call returns `fmi2Fatal` (an
 //! internal panic was caught), when an output of a successful call is not finite, or
 //! when a call takes longer than its budget: [`CALL_BUDGET`] for every call,
 //! [`INIT_BUDGET`] for the calls that solve the initial steady state, plus
@@ -9,9 +10,12 @@
 #![allow(dead_code)]
 
 use super::fmu::{framed, real_outputs, Fmu, DISCARD, ERROR, FATAL, OK, WARNING};
+use super::fmu3::Fmu3;
+use super::layer::Layer;
 use fmi_sys::fmi2::*;
-use self_regulated_vessel::fmi as f;
+use self_regulated_vessel::params::{Numerics, Params};
 use self_regulated_vessel::variables::{self, Kind, Role, TABLE};
+use std::ffi::c_void;
 use std::time::{Duration, Instant};
 
 /// Most time any one call may take on a default-size vessel, whatever its arguments.
@@ -33,7 +37,12 @@ pub struct Bytes<'a> {
 }
 
 /// The parameters that set the size of the problem.
-const SIZES: [&str; 3] = ["n_elements", "simpson_segments", "picard_passes"];
+pub const SIZES: [&str; 4] = [
+    "n_elements",
+    "simpson_segments",
+    "gauss_points",
+    "picard_passes",
+];
 
 /// The point at fraction `x` of [lo, hi]: log-spaced where the range spans decades.
 fn in_range(lo: f64, hi: f64, x: f64) -> f64 {
@@ -152,24 +161,27 @@ fn timed_call(what: &str, call: impl FnOnce() -> fmi2Status) -> fmi2Status {
     sane(what, timed(what, CALL_BUDGET, call))
 }
 
-/// The work of a call relative to the default vessel: nodes / 11 × Simpson points / 9 ×
-/// linearisation passes (at least 1), read from the instance where its state allows.
-pub fn size_factor(fmu: &Fmu) -> f64 {
+/// The work of a call relative to the default vessel: nodes / 11 × quadrature points
+/// across the wall / the default's × linearisation passes (at least 1), read from the
+/// instance where its state allows.
+pub fn size_factor<L: Layer>(fmu: &L) -> f64 {
     let int = |name: &str, default: f64| {
         let vr = variables::by_name(name).unwrap().0;
-        let mut v = 0;
-        match unsafe { f::fmi2GetInteger(fmu.c, &vr, 1, &mut v) } {
-            OK => v as f64,
-            _ => default,
-        }
+        fmu.get_int(vr).map_or(default, |v| v as f64)
     };
     let nodes = int("n_elements", 10.0) + 1.0;
-    let points = int("simpson_segments", 8.0) + 1.0;
-    (nodes / 11.0 * points / 9.0 * int("picard_passes", 1.0)).max(1.0)
+    let defaults = Params::default().numerics;
+    let numerics = Numerics {
+        simpson_segments: int("simpson_segments", defaults.simpson_segments as f64) as u32,
+        gauss_points: int("gauss_points", defaults.gauss_points as f64) as u32,
+        ..defaults
+    };
+    let points = numerics.rule().points() as f64 / defaults.rule().points() as f64;
+    (nodes / 11.0 * points * int("picard_passes", 1.0)).max(1.0)
 }
 
 /// A call that may solve the initial steady state, timed against [`INIT_BUDGET`].
-fn timed_init(fmu: &Fmu, what: &str, call: impl FnOnce() -> fmi2Status) -> fmi2Status {
+fn timed_init<L: Layer>(fmu: &L, what: &str, call: impl FnOnce() -> fmi2Status) -> fmi2Status {
     let budget = INIT_BUDGET.mul_f64(size_factor(fmu));
     sane(what, timed(what, budget, call))
 }
@@ -179,18 +191,20 @@ fn vr_of(index: u8) -> u32 {
 }
 
 /// Current value of a Real variable, if the instance's state lets it be read.
-fn real(fmu: &Fmu, name: &str) -> Option<f64> {
+fn real<L: Layer>(fmu: &L, name: &str) -> Option<f64> {
     let vr = variables::by_name(name)?.0;
-    let mut v = f64::NAN;
-    (unsafe { f::fmi2GetReal(fmu.c, &vr, 1, &mut v) } == OK).then_some(v)
+    let (s, v) = fmu.get_reals(&[vr]);
+    (s == OK).then_some(v[0])
 }
 
 /// Every Real output; when the read succeeds, each must be finite.
-fn read_outputs(fmu: &Fmu) {
+fn read_outputs<L: Layer>(fmu: &L) {
     let vrs = real_outputs();
-    let mut v = vec![f64::NAN; vrs.len()];
-    let s = timed_init(fmu, "fmi2GetReal(outputs)", || unsafe {
-        f::fmi2GetReal(fmu.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+    let mut v = Vec::new();
+    let s = timed_init(fmu, "Get*(outputs)", || {
+        let (s, got) = fmu.get_reals(&vrs);
+        v = got;
+        s
     });
     if s == OK {
         for (x, vr) in v.iter().zip(&vrs) {
@@ -201,12 +215,8 @@ fn read_outputs(fmu: &Fmu) {
 
 /// A step of `h` from the FMU's time (or from `t` if given), timed against its budget
 /// (skipped when it would legitimately run long).
-fn step(fmu: &Fmu, t: Option<f64>, h: f64) -> Option<fmi2Status> {
-    let now = unsafe {
-        let mut now = f64::NAN;
-        f::fmi2GetRealStatus(fmu.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut now);
-        now
-    };
+fn step<L: Layer>(fmu: &L, t: Option<f64>, h: f64) -> Option<fmi2Status> {
+    let now = fmu.time();
     let t = t.unwrap_or(if now.is_finite() { now } else { 0.0 });
     let dt_max = real(fmu, "dt_max").unwrap_or(f64::NAN);
     let substeps = (h / dt_max).ceil();
@@ -220,17 +230,25 @@ fn step(fmu: &Fmu, t: Option<f64>, h: f64) -> Option<fmi2Status> {
         1.0
     };
     let budget = (CALL_BUDGET + SUBSTEP_BUDGET.mul_f64(k)).mul_f64(size_factor(fmu));
-    let s = timed("fmi2DoStep", budget, || unsafe {
-        f::fmi2DoStep(fmu.c, t, h, fmi2True as fmi2Boolean)
-    });
-    Some(sane("fmi2DoStep", s))
+    let s = timed("DoStep", budget, || fmu.do_step(t, h));
+    Some(sane("DoStep", s))
 }
 
-/// Driver (a): an arbitrary call sequence with arbitrary values for every variable.
+/// Driver (a): an arbitrary call sequence with arbitrary values for every variable,
+/// through the fmi2 functions.
 pub fn call_sequence(data: &[u8]) {
+    call_sequence_on::<Fmu>(data)
+}
+
+/// Driver (a) through the fmi3 functions.
+pub fn call_sequence3(data: &[u8]) {
+    call_sequence_on::<Fmu3>(data)
+}
+
+fn call_sequence_on<L: Layer>(data: &[u8]) {
     let mut b = Bytes::new(data);
-    let fmu = Fmu::new("fuzz", b.u8() & 1 == 1);
-    let mut saved: Option<fmi2FMUstate> = None;
+    let fmu = L::open("fuzz", b.u8() & 1 == 1);
+    let mut saved: Option<*mut c_void> = None;
     let mut calls = 0;
     while !b.done() && calls < 64 {
         calls += 1;
@@ -242,30 +260,25 @@ pub fn call_sequence(data: &[u8]) {
                     1 => Some(start + b.u16() as f64 / 100.0),
                     _ => Some(b.raw_f64()),
                 };
-                timed_call("fmi2SetupExperiment", || fmu.setup(start, stop));
+                timed_call("setup", || fmu.setup(start, stop));
             }
             1 => {
-                timed_call("fmi2EnterInitializationMode", || fmu.enter());
+                timed_call("EnterInitializationMode", || fmu.enter());
             }
             2 => {
-                timed_init(&fmu, "fmi2ExitInitializationMode", || fmu.exit());
+                timed_init(&fmu, "ExitInitializationMode", || fmu.exit());
             }
             3 | 4 => {
                 let vr = vr_of(b.u8());
                 let v = &TABLE[vr as usize];
                 let value = b.value_for(v);
-                let s = match v.kind {
-                    Kind::Real => unsafe { f::fmi2SetReal(fmu.c, &vr, 1, &value) },
-                    Kind::Integer => {
-                        let i = value.clamp(i32::MIN as f64, i32::MAX as f64) as i32;
-                        unsafe { f::fmi2SetInteger(fmu.c, &vr, 1, &i) }
-                    }
-                    Kind::Boolean => {
-                        let x = (value != 0.0) as fmi2Boolean;
-                        unsafe { f::fmi2SetBoolean(fmu.c, &vr, 1, &x) }
-                    }
+                // integers truncated toward zero, as a master casting a double would
+                let value = if v.kind == Kind::Integer {
+                    value.trunc()
+                } else {
+                    value
                 };
-                sane("fmi2Set*", s);
+                sane("Set*", fmu.set_scalar(vr, v.kind, value));
             }
             5 => read_outputs(&fmu),
             6..=8 => {
@@ -279,73 +292,64 @@ pub fn call_sequence(data: &[u8]) {
             }
             9 => {
                 let mut s = saved.take().unwrap_or(std::ptr::null_mut());
-                let st = timed_call("fmi2GetFMUstate", || unsafe {
-                    f::fmi2GetFMUstate(fmu.c, &mut s)
-                });
+                let st = timed_call("GetFMUstate", || fmu.get_state_into(&mut s));
                 saved = (st == OK).then_some(s);
             }
             10 => {
                 if let Some(s) = saved {
-                    timed_call("fmi2SetFMUstate", || fmu.set_state(s));
+                    timed_call("SetFMUstate", || fmu.set_state(s));
                 }
             }
             11 => {
-                if let Some(s) = saved {
-                    let mut n = 0usize;
-                    if unsafe { f::fmi2SerializedFMUstateSize(fmu.c, s, &mut n) } == OK {
-                        let mut bytes = vec![0u8; n];
-                        let st = unsafe {
-                            f::fmi2SerializeFMUstate(
-                                fmu.c,
-                                s,
-                                bytes.as_mut_ptr() as *mut fmi2Byte,
-                                n,
-                            )
-                        };
-                        sane("fmi2SerializeFMUstate", st);
-                        let (st, mut back) = fmu.deserialize(&bytes);
-                        sane("fmi2DeSerializeFMUstate", st);
-                        if st == OK {
-                            unsafe { f::fmi2FreeFMUstate(fmu.c, &mut back) };
-                        }
+                if let Some((st, bytes)) = saved.and_then(|s| fmu.serialize_raw(s)) {
+                    sane("SerializeFMUstate", st);
+                    let (st, mut back) = fmu.deserialize(&bytes);
+                    sane("DeSerializeFMUstate", st);
+                    if st == OK {
+                        fmu.free_state_raw(&mut back);
                     }
                 }
             }
             12 => {
-                timed_call("fmi2Reset", || fmu.reset());
+                timed_call("Reset", || fmu.reset());
             }
             13 => {
-                timed_call("fmi2Terminate", || fmu.terminate());
+                timed_call("Terminate", || fmu.terminate());
             }
             14 => {
-                let vr = vr_of(b.u8());
-                let order = [1, 1, 1, 0, 2, -1][b.u8() as usize % 6];
-                let value = b.value_for(&TABLE[vr as usize]) * 1e-3;
-                sane(
-                    "fmi2SetRealInputDerivatives",
-                    fmu.set_derivatives(&[vr], &[order], &[value]),
-                );
+                // the budget of a call that may solve the initial steady state (an array read)
+                timed_init(&fmu, "the layer's own call", || {
+                    let (what, s) = fmu.own_call(&mut b);
+                    sane(what, s)
+                });
             }
             _ => {
                 // the drugs: switched at any communication point
                 let name = ["calcium_free", "h1152", "gf109203x"][b.u8() as usize % 3];
-                sane("fmi2SetBoolean", fmu.set_boolean(name, b.u8() & 1 == 1));
+                sane("SetBoolean", fmu.set_boolean(name, b.u8() & 1 == 1));
             }
         }
     }
     if let Some(mut s) = saved {
-        unsafe { f::fmi2FreeFMUstate(fmu.c, &mut s) };
+        fmu.free_state_raw(&mut s);
     }
 }
 
-/// A valid serialized FMU state of an initialised default instance after one step.
+/// A valid serialized FMU state of an initialised default instance after one step
+/// (through the fmi2 functions).
 pub fn valid_state_bytes() -> Vec<u8> {
-    let fmu = Fmu::new("seed", false);
+    valid_state_bytes_of::<Fmu>()
+}
+
+fn valid_state_bytes_of<L: Layer>() -> Vec<u8> {
+    let fmu = L::open("seed", false);
     fmu.init();
     assert_eq!(fmu.do_step(0.0, 0.01), OK);
-    let s = fmu.get_state();
-    let bytes = fmu.serialize(s);
-    fmu.free_state(s);
+    let mut s = std::ptr::null_mut();
+    assert_eq!(fmu.get_state_into(&mut s), OK);
+    let (st, bytes) = fmu.serialize_raw(s).expect("a state's size");
+    assert_eq!(st, OK);
+    assert_eq!(fmu.free_state_raw(&mut s), OK);
     bytes
 }
 
@@ -353,7 +357,16 @@ pub fn valid_state_bytes() -> Vec<u8> {
 /// correctly framed state so that the checks behind the frame are reached), then, when
 /// accepted, the state is set and stepped.
 pub fn deserialize(data: &[u8]) {
-    let fmu = Fmu::new("fuzz-state", false);
+    deserialize_on::<Fmu>(data)
+}
+
+/// Driver (b) through `fmi3DeserializeFMUState`.
+pub fn deserialize3(data: &[u8]) {
+    deserialize_on::<Fmu3>(data)
+}
+
+fn deserialize_on<L: Layer>(data: &[u8]) {
+    let fmu = L::open("fuzz-state", false);
     fmu.init();
     let (mode, rest) = data.split_first().unwrap_or((&0, &[]));
     let bytes = match mode % 3 {
@@ -361,7 +374,7 @@ pub fn deserialize(data: &[u8]) {
         1 => framed(1, rest),
         _ => {
             // a valid state's payload with the fuzzer's bytes written over part of it
-            let valid = valid_state_bytes();
+            let valid = valid_state_bytes_of::<L>();
             let payload = &valid[20..valid.len() - 8];
             let mut p = payload.to_vec();
             let mut b = Bytes::new(rest);
@@ -372,27 +385,36 @@ pub fn deserialize(data: &[u8]) {
             framed(1, &p)
         }
     };
-    let (st, mut state) = timed("fmi2DeSerializeFMUstate", CALL_BUDGET, || {
+    let (st, mut state) = timed("DeSerializeFMUstate", CALL_BUDGET, || {
         fmu.deserialize(&bytes)
     });
-    if sane("fmi2DeSerializeFMUstate", st) != OK {
+    if sane("DeSerializeFMUstate", st) != OK {
         return;
     }
-    if timed_call("fmi2SetFMUstate", || fmu.set_state(state)) == OK {
+    if timed_call("SetFMUstate", || fmu.set_state(state)) == OK {
         read_outputs(&fmu);
         step(&fmu, None, 0.01);
         read_outputs(&fmu);
     }
-    unsafe { f::fmi2FreeFMUstate(fmu.c, &mut state) };
+    fmu.free_state_raw(&mut state);
 }
 
 /// Driver (c): a parameter set (every parameter and input drawn from the bytes, mostly
-/// within or near its range) through initialisation and a few steps.
+/// within or near its range) through initialisation and a few steps (fmi2).
 pub fn parameter_set(data: &[u8]) {
+    parameter_set_on::<Fmu>(data)
+}
+
+/// Driver (c) through the fmi3 functions.
+pub fn parameter_set3(data: &[u8]) {
+    parameter_set_on::<Fmu3>(data)
+}
+
+fn parameter_set_on<L: Layer>(data: &[u8]) {
     let mut b = Bytes::new(data);
-    let fmu = Fmu::new("fuzz-params", false);
-    timed_call("fmi2SetupExperiment", || fmu.setup(0.0, None));
-    timed_call("fmi2EnterInitializationMode", || fmu.enter());
+    let fmu = L::open("fuzz-params", false);
+    timed_call("setup", || fmu.setup(0.0, None));
+    timed_call("EnterInitializationMode", || fmu.enter());
     for (vr, v) in TABLE.iter().enumerate() {
         if matches!(v.role, Role::Output { .. }) || b.u8() < 128 {
             continue; // keep the default
@@ -410,22 +432,11 @@ pub fn parameter_set(data: &[u8]) {
                 }
             }
         };
-        let s = match v.kind {
-            Kind::Real => unsafe { f::fmi2SetReal(fmu.c, &vr, 1, &value) },
-            Kind::Integer => {
-                let i = value.round().clamp(i32::MIN as f64, i32::MAX as f64) as i32;
-                unsafe { f::fmi2SetInteger(fmu.c, &vr, 1, &i) }
-            }
-            Kind::Boolean => {
-                let x = (value != 0.0) as fmi2Boolean;
-                unsafe { f::fmi2SetBoolean(fmu.c, &vr, 1, &x) }
-            }
-        };
-        sane("fmi2Set*", s);
+        sane("Set*", fmu.set_scalar(vr, v.kind, value));
     }
-    if timed_init(&fmu, "fmi2ExitInitializationMode", || fmu.exit()) != OK {
+    if timed_init(&fmu, "ExitInitializationMode", || fmu.exit()) != OK {
         // refused with a reason: the instance must be usable again after a reset
-        assert_eq!(timed_call("fmi2Reset", || fmu.reset()), OK);
+        assert_eq!(timed_call("Reset", || fmu.reset()), OK);
         fmu.init();
         assert_eq!(fmu.do_step(0.0, 0.01), OK, "default vessel after a reset");
         return;

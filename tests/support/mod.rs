@@ -3,7 +3,10 @@
 #![allow(dead_code)]
 
 pub mod fmu;
+pub mod fmu3;
 pub mod harness;
+pub mod layer;
+pub mod xml_tree;
 
 use std::path::PathBuf;
 
@@ -11,6 +14,18 @@ use std::path::PathBuf;
 /// command does it first).
 pub fn fmu_path() -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/SelfRegulatedVessel.fmu");
+    assert!(
+        p.is_file(),
+        "{} is missing: run `cargo run --release -p fmu-build` first (scripts/test does)",
+        p.display()
+    );
+    p
+}
+
+/// The packed FMI 3.0 FMU, built beside the FMI 2.0 one.
+pub fn fmu3_path() -> PathBuf {
+    let p =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/fmi3/SelfRegulatedVessel.fmu");
     assert!(
         p.is_file(),
         "{} is missing: run `cargo run --release -p fmu-build` first (scripts/test does)",

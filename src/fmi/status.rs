@@ -1,0 +1,89 @@
+//! What the two C layers share about a call's outcome: a version-neutral status, mapped
+//! to `fmi2Status` or `fmi3Status` at each layer, and which API an instance serves (for
+//! the function names in logged reasons, the value-type names and the instantiation token).
+
+use crate::variables::Kind;
+
+/// The outcome of a call (FMI 2.0 section 2.1.3, FMI 3.0 section 2.2.3: the same five).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+pub const OK: Status = Status::Ok;
+pub const WARNING: Status = Status::Warning;
+pub const DISCARD: Status = Status::Discard;
+pub const ERROR: Status = Status::Error;
+pub const FATAL: Status = Status::Fatal;
+
+impl Status {
+    pub fn fmi2(self) -> fmi_sys::fmi2::fmi2Status {
+        use fmi_sys::fmi2::*;
+        match self {
+            Status::Ok => fmi2Status_fmi2OK,
+            Status::Warning => fmi2Status_fmi2Warning,
+            Status::Discard => fmi2Status_fmi2Discard,
+            Status::Error => fmi2Status_fmi2Error,
+            Status::Fatal => fmi2Status_fmi2Fatal,
+        }
+    }
+
+    pub fn fmi3(self) -> fmi_sys::fmi3::fmi3Status {
+        use fmi_sys::fmi3::*;
+        match self {
+            Status::Ok => fmi3Status_fmi3OK,
+            Status::Warning => fmi3Status_fmi3Warning,
+            Status::Discard => fmi3Status_fmi3Discard,
+            Status::Error => fmi3Status_fmi3Error,
+            Status::Fatal => fmi3Status_fmi3Fatal,
+        }
+    }
+}
+
+/// The C API an instance was created through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Api {
+    Fmi2,
+    Fmi3,
+}
+
+impl Api {
+    /// The exported name of function `f` ("DoStep" → "fmi2DoStep").
+    pub fn call(self, f: &str) -> String {
+        match self {
+            Api::Fmi2 => format!("fmi2{f}"),
+            Api::Fmi3 => format!("fmi3{f}"),
+        }
+    }
+
+    /// The call that sets tolerance, start and stop time.
+    pub fn setup_call(self) -> String {
+        match self {
+            Api::Fmi2 => self.call("SetupExperiment"),
+            Api::Fmi3 => self.call("EnterInitializationMode"),
+        }
+    }
+
+    /// The standard's name of a value type.
+    pub fn type_name(self, kind: Kind) -> &'static str {
+        match (self, kind) {
+            (Api::Fmi2, Kind::Real) => "Real",
+            (Api::Fmi2, Kind::Integer) => "Integer",
+            (Api::Fmi3, Kind::Real) => "Float64",
+            (Api::Fmi3, Kind::Integer) => "Int32",
+            (_, Kind::Boolean) => "Boolean",
+        }
+    }
+
+    /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of this build's interface.
+    pub fn token(self) -> &'static str {
+        match self {
+            Api::Fmi2 => crate::model_description::guid(),
+            Api::Fmi3 => crate::model_description::fmi3::instantiation_token(),
+        }
+    }
+}
