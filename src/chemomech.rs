@@ -381,6 +381,21 @@ pub struct SlidingState {
     pub u: f64,
     /// Mid-wall circumferential stretch λθ at that state [-].
     pub lambda: f64,
+    /// dū/dt over the step that ended here [1/s] (0 at a steady state): the next step's
+    /// sliding Newton starts from ū + rate·Δt (a predictor only; the root is the same).
+    #[serde(default)]
+    pub rate: f64,
+}
+
+impl SlidingState {
+    /// At rest (a steady state): ū and λθ, no rate.
+    pub fn at_rest(u: f64, lambda: f64) -> Self {
+        SlidingState {
+            u,
+            lambda,
+            rate: 0.0,
+        }
+    }
 }
 
 /// Backward-Euler residual of eqs 4.18-4.21 (β kept, as in 4.18) with the detached
@@ -462,10 +477,12 @@ pub fn solve_sliding(
     lambda: f64,
     inp: &ActiveInputs,
 ) -> Result<SlidingSolution, String> {
-    solve_sliding_at(p, old, dt, dt * p.reassembly_rate(inp.n_amp), lambda, inp)
+    let relax = dt * p.reassembly_rate(inp.n_amp);
+    solve_sliding_at(p, old, dt, relax, lambda, inp, old.u)
 }
 
-/// [`solve_sliding`] with `relax` = Δt ρ(n_AMp) given (it depends on the inputs only).
+/// [`solve_sliding`] with `relax` = Δt ρ(n_AMp) given (it depends on the inputs only),
+/// Newton from `start` (ū_old if it is not finite).
 fn solve_sliding_at(
     p: &ChemoParams,
     old: &SlidingState,
@@ -473,12 +490,13 @@ fn solve_sliding_at(
     relax: f64,
     lambda: f64,
     inp: &ActiveInputs,
+    start: f64,
 ) -> Result<SlidingSolution, String> {
     let eval = |u: f64| {
         let at = ActivePoint::new(p, lambda, u, inp);
         (residual_of(p, old, dt, relax, u, &at), at)
     };
-    let mut u = old.u;
+    let mut u = if start.is_finite() { start } else { old.u };
     let (mut r, mut at) = eval(u);
     let done = |u: f64, u_at: f64, r: (f64, f64, f64), at: ActivePoint| SlidingSolution {
         lambda,
@@ -721,6 +739,24 @@ impl ActiveStress for FrozenActive {
     }
 }
 
+/// The inputs of one time step's sliding update, shared by the nodes of one signalling
+/// state: the chemo-mechanical inputs and Δt ρ(n_AMp) (the reassembly's `exp`, once).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepInputs {
+    pub inputs: ActiveInputs,
+    /// Δt ρ(n_AMp), [`ChemoParams::reassembly_rate`].
+    pub relax: f64,
+}
+
+impl StepInputs {
+    pub fn new(p: &ChemoParams, inputs: ActiveInputs, dt: f64) -> Self {
+        StepInputs {
+            inputs,
+            relax: dt * p.reassembly_rate(inputs.n_amp),
+        }
+    }
+}
+
 /// Active stress of one node during a time step, for the wall's Newton on A (nested
 /// solve): at each trial λθ the sliding is the backward-Euler solution ū(λθ), and the
 /// slope is the consistent tangent. Implement the wall's `ActiveStress` with
@@ -734,18 +770,21 @@ pub struct BeActive {
     pub dt: f64,
     /// Δt ρ(n_AMp), the same at every trial.
     relax: f64,
+    /// Where the first trial's Newton starts: ū_old + rate·Δt.
+    start: f64,
     /// The last trial λθ and its solution (the wall's last evaluation is its answer).
     last: std::cell::RefCell<Option<(f64, Result<SlidingSolution, String>)>>,
 }
 
 impl BeActive {
-    pub fn new(params: ChemoParams, inputs: ActiveInputs, old: SlidingState, dt: f64) -> Self {
+    pub fn new(params: ChemoParams, inputs: StepInputs, old: SlidingState, dt: f64) -> Self {
         BeActive {
             params,
-            inputs,
+            inputs: inputs.inputs,
             old,
             dt,
-            relax: dt * params.reassembly_rate(inputs.n_amp),
+            relax: inputs.relax,
+            start: old.u + old.rate * dt,
             last: std::cell::RefCell::new(None),
         }
     }
@@ -762,9 +801,15 @@ impl BeActive {
                 u: s.u - s.r_lambda / s.r_u * (lambda - l),
                 ..*s
             }),
-            _ => {
+            // a later trial starts from the last one's solution continued to λθ
+            // (residual of order Δλ²), the first from the predictor
+            cached => {
+                let start = match cached {
+                    Some((l, Ok(s))) => s.u - s.r_lambda / s.r_u * (lambda - l),
+                    _ => self.start,
+                };
                 let (p, inp) = (&self.params, &self.inputs);
-                let s = solve_sliding_at(p, &self.old, self.dt, self.relax, lambda, inp);
+                let s = solve_sliding_at(p, &self.old, self.dt, self.relax, lambda, inp, start);
                 *last = Some((lambda, s.clone()));
                 s
             }
@@ -1005,10 +1050,7 @@ mod tests {
     fn backward_euler_update() {
         let p = ChemoParams::default();
         let i = inp(0.8, 0.25);
-        let old = SlidingState {
-            u: 0.0,
-            lambda: 1.02,
-        };
+        let old = SlidingState::at_rest(0.0, 1.02);
         // residual is zero at the returned ū
         for &dt in &[1e-4, 1e-2, 1.0] {
             let u = solve_sliding(&p, &old, dt, 1.03, &i).unwrap().u;
@@ -1038,7 +1080,7 @@ mod tests {
         let u = solve_sliding(&p, &old, 0.0, 1.05, &i).unwrap().u;
         assert_eq!(u, 0.0);
         // adapters agree with the free functions
-        let be = BeActive::new(p, i, old, 1e-3);
+        let be = BeActive::new(p, StepInputs::new(&p, i, 1e-3), old, 1e-3);
         let u = be.solution(1.03).unwrap().u;
         // the second call at the same stretch is the first's answer
         assert_eq!(be.solution(1.03), be.solution(1.03));

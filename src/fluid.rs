@@ -135,44 +135,61 @@ impl Segment {
     /// Element flow relations for every element. In steady mode friction is always
     /// implicit (the steady solution is the same for both treatments).
     pub fn element_flows(&self, bdf: &Bdf, lin: &[NodeLin], hist: &[NodeHist]) -> Vec<ElementFlow> {
+        let mut flows = Vec::new();
+        self.element_flows_into(bdf, lin, hist, &mut Vec::new(), &mut flows);
+        flows
+    }
+
+    /// [`Segment::element_flows`] into `flows`, with `nodal` for the nodal terms (buffers
+    /// kept between steps: no allocation once they have grown).
+    pub fn element_flows_into(
+        &self,
+        bdf: &Bdf,
+        lin: &[NodeLin],
+        hist: &[NodeHist],
+        nodal: &mut Vec<NodalTerms>,
+        flows: &mut Vec<ElementFlow>,
+    ) {
         let half = 0.5 * self.dz;
         let implicit = self.friction == Friction::Implicit || bdf.inv_dt == 0.0;
         // nodal terms: mass m_j P_j + b_j; momentum g_j Q_j; explicit right-hand side h_j
-        let nodal: Vec<(f64, f64, f64, f64)> = (0..lin.len())
-            .map(|j| {
-                let (l, h) = (&lin[j], &hist[j]);
-                let m = half * bdf.a0 * bdf.inv_dt * l.c; // eq 2.59 with A linearised about A^k
-                let b = half
-                    * (bdf.a0 * bdf.inv_dt * (l.a - l.c * l.p) - bdf.history(h.a_now, h.a_prev));
-                let f = self.friction_coeff(l.a);
-                let inertia = self.rho / l.a; // eq 2.61
-                let g = half * (inertia * bdf.a0 * bdf.inv_dt + if implicit { f } else { 0.0 });
-                let mut rhs = -inertia * self.convection(lin, j); // eq 2.63
-                if !implicit {
-                    rhs -= f * l.q;
-                }
-                let r = half * (rhs + inertia * bdf.history(h.q_now, h.q_prev));
-                (m, b, g, r)
-            })
-            .collect();
-        (0..self.n_elements)
-            .map(|e| {
-                let (m1, b1, g1, r1) = nodal[e];
-                let (m2, b2, g2, r2) = nodal[e + 1];
-                // mass: Q2 − Q1 = −(m1 P1 + m2 P2 + b); momentum: g1 Q1 + g2 Q2 = r − (P2 − P1)
-                let (b, r, s) = (b1 + b2, r1 + r2, g1 + g2);
-                ElementFlow {
-                    a11: (1.0 + g2 * m1) / s,
-                    a12: (-1.0 + g2 * m2) / s,
-                    g1: (r + g2 * b) / s,
-                    a21: (1.0 - g1 * m1) / s,
-                    a22: (-1.0 - g1 * m2) / s,
-                    g2: (r - g1 * b) / s,
-                }
-            })
-            .collect()
+        nodal.clear();
+        nodal.extend((0..lin.len()).map(|j| {
+            let (l, h) = (&lin[j], &hist[j]);
+            let m = half * bdf.a0 * bdf.inv_dt * l.c; // eq 2.59 with A linearised about A^k
+            let b =
+                half * (bdf.a0 * bdf.inv_dt * (l.a - l.c * l.p) - bdf.history(h.a_now, h.a_prev));
+            let f = self.friction_coeff(l.a);
+            let inertia = self.rho / l.a; // eq 2.61
+            let g = half * (inertia * bdf.a0 * bdf.inv_dt + if implicit { f } else { 0.0 });
+            let mut rhs = -inertia * self.convection(lin, j); // eq 2.63
+            if !implicit {
+                rhs -= f * l.q;
+            }
+            let r = half * (rhs + inertia * bdf.history(h.q_now, h.q_prev));
+            (m, b, g, r)
+        }));
+        flows.clear();
+        flows.extend((0..self.n_elements).map(|e| {
+            let (m1, b1, g1, r1) = nodal[e];
+            let (m2, b2, g2, r2) = nodal[e + 1];
+            // mass: Q2 − Q1 = −(m1 P1 + m2 P2 + b); momentum: g1 Q1 + g2 Q2 = r − (P2 − P1)
+            let (b, r, s) = (b1 + b2, r1 + r2, g1 + g2);
+            ElementFlow {
+                a11: (1.0 + g2 * m1) / s,
+                a12: (-1.0 + g2 * m2) / s,
+                g1: (r + g2 * b) / s,
+                a21: (1.0 - g1 * m1) / s,
+                a22: (-1.0 - g1 * m2) / s,
+                g2: (r - g1 * b) / s,
+            }
+        }));
     }
 }
+
+/// One node's terms of the element relations: mass m P + b, momentum g Q, right-hand
+/// side r ([`Segment::element_flows_into`]).
+pub type NodalTerms = (f64, f64, f64, f64);
 
 #[cfg(test)]
 mod tests {

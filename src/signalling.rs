@@ -33,30 +33,7 @@ impl Activation {
     /// NaN propagates. Evaluated in logs, so finite and NaN-free for any x ≥ 0 and any
     /// finite K, n > 0 (n = 521.5 and K = 6413 overflow xⁿ, Kⁿ if computed directly).
     pub fn eval(&self, x: f64) -> f64 {
-        if x.is_nan() {
-            return f64::NAN;
-        }
-        if x <= 0.0 {
-            return self.chi0;
-        }
-        self.chi0 + (1.0 - self.chi0) * self.ln_gain(x).exp()
-    }
-
-    /// ln[(1 + Kⁿ) xⁿ/(xⁿ + Kⁿ)] = softplus(u) − softplus(w), u = n ln K,
-    /// w = n ln(K/x), softplus(z) = max(z, 0) + ln(1 + e^−|z|). The difference of the
-    /// max terms is taken case-wise (u − w = n ln x exactly) to avoid ∞ − ∞.
-    fn ln_gain(&self, x: f64) -> f64 {
-        let (lk, lx) = (self.k.ln(), x.ln());
-        let u = self.n * lk;
-        let w = self.n * (lk - lx);
-        let tail = |z: f64| (-z.abs()).exp().ln_1p();
-        let head = match (u >= 0.0, w >= 0.0) {
-            (true, true) => self.n * lx,
-            (true, false) => u,
-            (false, true) => -w,
-            (false, false) => 0.0,
-        };
-        head + tail(u) - tail(w)
+        Hill::new(self).eval(x)
     }
 
     /// χ₀ (below 1, so that χ rises from χ(0) = χ₀ to χ(1) = 1).
@@ -72,6 +49,83 @@ impl Activation {
         Self::CHI0.check(names[0], self.chi0)?;
         Self::K.check(names[1], self.k)?;
         Self::N.check(names[2], self.n)
+    }
+}
+
+/// An [`Activation`] with its parameter-only terms evaluated once: ln K, 1 + Kⁿ and the
+/// softplus tail of u = n ln K (the vessel evaluates nine of them every step, issue 9).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Hill {
+    chi0: f64,
+    n: f64,
+    ln_k: f64,
+    /// 1 + Kⁿ = 1 + e^u (∞ where it overflows: then χ is evaluated in logs).
+    one_plus_kn: f64,
+    /// u = n ln K and its tail ln(1 + e^−|u|).
+    u: f64,
+    tail_u: f64,
+}
+
+/// The softplus tail ln(1 + e^−|z|).
+fn tail(z: f64) -> f64 {
+    (-z.abs()).exp().ln_1p()
+}
+
+impl Hill {
+    fn new(a: &Activation) -> Self {
+        let ln_k = a.k.ln();
+        let u = a.n * ln_k;
+        Hill {
+            chi0: a.chi0,
+            n: a.n,
+            ln_k,
+            one_plus_kn: 1.0 + u.exp(),
+            u,
+            tail_u: tail(u),
+        }
+    }
+
+    /// χ(x) of eq 3.9, with χ(0) = χ₀ and χ(1) = 1 (eq 3.10). Negative x counts as 0;
+    /// NaN propagates.
+    fn eval(&self, x: f64) -> f64 {
+        if x.is_nan() {
+            return f64::NAN;
+        }
+        if x <= 0.0 {
+            return self.chi0;
+        }
+        self.chi0 + (1.0 - self.chi0) * self.gain(x)
+    }
+
+    /// (1 + Kⁿ) xⁿ/(xⁿ + Kⁿ) = (1 + Kⁿ)/(1 + e^w), w = n ln(K/x), with one `exp` of
+    /// −|w| ≤ 0 (no overflow); in logs ([`Hill::ln_gain`]) where 1 + Kⁿ overflows.
+    fn gain(&self, x: f64) -> f64 {
+        if !self.one_plus_kn.is_finite() {
+            return self.ln_gain(x).exp();
+        }
+        let w = self.n * (self.ln_k - x.ln());
+        let y = (-w.abs()).exp();
+        let sigmoid = if w >= 0.0 {
+            y / (1.0 + y)
+        } else {
+            1.0 / (1.0 + y)
+        };
+        self.one_plus_kn * sigmoid
+    }
+
+    /// ln[(1 + Kⁿ) xⁿ/(xⁿ + Kⁿ)] = softplus(u) − softplus(w), u = n ln K,
+    /// w = n ln(K/x), softplus(z) = max(z, 0) + ln(1 + e^−|z|). The difference of the
+    /// max terms is taken case-wise (u − w = n ln x exactly) to avoid ∞ − ∞.
+    fn ln_gain(&self, x: f64) -> f64 {
+        let lx = x.ln();
+        let (u, w) = (self.u, self.n * (self.ln_k - lx));
+        let head = match (u >= 0.0, w >= 0.0) {
+            (true, true) => self.n * lx,
+            (true, false) => u,
+            (false, true) => -w,
+            (false, false) => 0.0,
+        };
+        head + self.tail_u - tail(w)
     }
 }
 
@@ -216,11 +270,6 @@ impl SignallingParams {
         Range::FRACTION.check("signalling.h1152_rok", self.h1152_rok)?;
         Range::FRACTION.check("signalling.gf_phsp27", self.gf_phsp27)
     }
-
-    /// χᵢ of an input clamped to [0, 1] (module-level decision), so χᵢ ∈ [χ₀, 1].
-    fn chi(&self, i: usize, x: f64) -> f64 {
-        self.chi[i].eval(x.clamp(0.0, 1.0))
-    }
 }
 
 /// Pharmacological / bath conditions (ch. 4.3.1). All false: the control vessel.
@@ -300,44 +349,126 @@ impl Rate {
             Rate::Fixed(v) => v,
         }
     }
-}
 
-/// Rate of state `i` at normalised pressure `pbar`, using only x[j] for j < i.
-fn rate_at(p: &SignallingParams, pbar: f64, iv: Interventions, x: &State, i: usize) -> Rate {
-    let cf = |v: f64| if iv.calcium_free { 0.0 } else { v };
-    let relax = |a: f64| Rate::Linear { a, b: 1.0 };
-    match i {
-        CA => relax(p.chi(0, pbar)),                        // eq 3.12
-        ROK if iv.h1152 => Rate::Fixed(p.h1152_rok),        // ch. 4.3.1
-        ROK => relax(cf(p.chi(1, pbar))),                   // eq 3.13
-        PHSP27 if iv.gf109203x => Rate::Fixed(p.gf_phsp27), // ch. 4.3.1
-        PHSP27 => relax(p.chi(2, pbar)),                    // eq 3.14
-        PMLCP => relax(cf(p.chi(3, x[ROK]))),               // eq 3.15
-        PCOFILIN => relax(p.chi(4, x[ROK])),                // eq 3.16
-        PLC20 => {
-            // eq 3.17: τ ξ5' = χ5 (1 − ξ5) − (1 − χ6) ξ5
-            let c5 = cf(p.chi(5, x[CA]));
-            let c6 = p.chi(6, x[PMLCP]);
-            Rate::Linear {
-                a: c5,
-                b: c5 + (1.0 - c6),
-            }
+    /// [`Rate::advance`] with e^{−h} given: the relaxations (b = 1) then need no `exp`
+    /// (the same decay every step of one length, [`Decays`]).
+    fn advance_decayed(self, x: f64, h: f64, e_h: f64) -> f64 {
+        match self {
+            Rate::Linear { a, b: 1.0 } => a + (x - a) * e_h,
+            _ => self.advance(x, h),
         }
-        // eq 3.18: (1 − χ7) OR (1 − χ8) = 1 − χ7 χ8
-        GACTIN => relax(1.0 - p.chi(7, x[PCOFILIN]) * p.chi(8, x[PHSP27])),
-        _ => panic!("signalling state index {i} out of range"),
     }
 }
 
-fn pbar(p: &SignallingParams, pressure: f64) -> f64 {
-    pressure / p.p_ref
+/// The signalling network of a parameter set with its parameter-only terms evaluated
+/// once (the Hill functions' constants), for the vessel's every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Network {
+    params: SignallingParams,
+    hill: [Hill; 9],
+}
+
+/// The relaxations' decays e^{−Δt/τᵢ} over steps of length `dt`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decays {
+    dt: f64,
+    h: [f64; 7],
+    e: [f64; 7],
+}
+
+impl Network {
+    pub fn new(params: &SignallingParams) -> Self {
+        Network {
+            params: *params,
+            hill: std::array::from_fn(|i| Hill::new(&params.chi[i])),
+        }
+    }
+
+    /// χᵢ of an input clamped to [0, 1] (module-level decision), so χᵢ ∈ [χ₀, 1].
+    fn chi(&self, i: usize, x: f64) -> f64 {
+        self.hill[i].eval(x.clamp(0.0, 1.0))
+    }
+
+    fn pbar(&self, pressure: f64) -> f64 {
+        pressure / self.params.p_ref
+    }
+
+    /// Rate of state `i` at normalised pressure `pbar`, using only x[j] for j < i.
+    fn rate_at(&self, pbar: f64, iv: Interventions, x: &State, i: usize) -> Rate {
+        let p = &self.params;
+        let cf = |v: f64| if iv.calcium_free { 0.0 } else { v };
+        let relax = |a: f64| Rate::Linear { a, b: 1.0 };
+        match i {
+            CA => relax(self.chi(0, pbar)),                     // eq 3.12
+            ROK if iv.h1152 => Rate::Fixed(p.h1152_rok),        // ch. 4.3.1
+            ROK => relax(cf(self.chi(1, pbar))),                // eq 3.13
+            PHSP27 if iv.gf109203x => Rate::Fixed(p.gf_phsp27), // ch. 4.3.1
+            PHSP27 => relax(self.chi(2, pbar)),                 // eq 3.14
+            PMLCP => relax(cf(self.chi(3, x[ROK]))),            // eq 3.15
+            PCOFILIN => relax(self.chi(4, x[ROK])),             // eq 3.16
+            PLC20 => {
+                // eq 3.17: τ ξ5' = χ5 (1 − ξ5) − (1 − χ6) ξ5
+                let c5 = cf(self.chi(5, x[CA]));
+                let c6 = self.chi(6, x[PMLCP]);
+                Rate::Linear {
+                    a: c5,
+                    b: c5 + (1.0 - c6),
+                }
+            }
+            // eq 3.18: (1 − χ7) OR (1 − χ8) = 1 − χ7 χ8
+            GACTIN => relax(1.0 - self.chi(7, x[PCOFILIN]) * self.chi(8, x[PHSP27])),
+            _ => panic!("signalling state index {i} out of range"),
+        }
+    }
+
+    /// Rates of all states at `x` (each uses only its upstream entries of `x`).
+    /// `pressure` in dyn/cm².
+    pub fn rates(&self, pressure: f64, iv: Interventions, x: &State) -> [Rate; 7] {
+        let pb = self.pbar(pressure);
+        std::array::from_fn(|i| self.rate_at(pb, iv, x, i))
+    }
+
+    /// Exact steady state (ξ' = 0), solved in topological order. `pressure` in dyn/cm².
+    pub fn steady_state(&self, pressure: f64, iv: Interventions) -> State {
+        let pb = self.pbar(pressure);
+        let mut x = [0.0; 7];
+        for i in 0..7 {
+            x[i] = self.rate_at(pb, iv, &x, i).steady();
+        }
+        x
+    }
+
+    /// The decays of steps of length `dt` ≥ 0 s (negative counts as 0).
+    pub fn decays(&self, dt: f64) -> Decays {
+        let h: [f64; 7] = std::array::from_fn(|i| dt.max(0.0) / self.params.tau_of(i));
+        Decays {
+            dt,
+            h,
+            e: h.map(|h| (-h).exp()),
+        }
+    }
+
+    /// [`step`] with the decays of its length (`decays.dt` is the step).
+    pub fn step(&self, state: &mut State, pressure: f64, decays: &Decays, iv: Interventions) {
+        let pb = self.pbar(pressure);
+        for i in 0..7 {
+            let rate = self.rate_at(pb, iv, state, i);
+            state[i] = rate.advance_decayed(state[i], decays.h[i], decays.e[i]);
+        }
+    }
+}
+
+impl Decays {
+    /// The step length these decays are for.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
 }
 
 /// Rates of all states at `x` (each uses only its upstream entries of `x`).
 /// `pressure` in dyn/cm².
 pub fn rates(p: &SignallingParams, pressure: f64, iv: Interventions, x: &State) -> [Rate; 7] {
-    let pb = pbar(p, pressure);
-    std::array::from_fn(|i| rate_at(p, pb, iv, x, i))
+    Network::new(p).rates(pressure, iv, x)
 }
 
 /// dξ/dt (eqs 3.12-3.18); 0 for states held by an intervention.
@@ -348,12 +479,7 @@ pub fn derivatives(p: &SignallingParams, pressure: f64, iv: Interventions, x: &S
 
 /// Exact steady state (ξ' = 0), solved in topological order. `pressure` in dyn/cm².
 pub fn steady_state(p: &SignallingParams, pressure: f64, iv: Interventions) -> State {
-    let pb = pbar(p, pressure);
-    let mut x = [0.0; 7];
-    for i in 0..7 {
-        x[i] = rate_at(p, pb, iv, &x, i).steady();
-    }
-    x
+    Network::new(p).steady_state(pressure, iv)
 }
 
 /// Advances `state` by `dt` ≥ 0 s (negative counts as 0) at constant `pressure`
@@ -362,11 +488,8 @@ pub fn steady_state(p: &SignallingParams, pressure: f64, iv: Interventions) -> S
 /// constant upstream inputs, keeps states in [0, 1], and its fixed point is
 /// [`steady_state`].
 pub fn step(p: &SignallingParams, state: &mut State, pressure: f64, dt: f64, iv: Interventions) {
-    let pb = pbar(p, pressure);
-    for i in 0..7 {
-        let h = dt.max(0.0) / p.tau_of(i);
-        state[i] = rate_at(p, pb, iv, state, i).advance(state[i], h);
-    }
+    let net = Network::new(p);
+    net.step(state, pressure, &net.decays(dt), iv);
 }
 
 #[cfg(test)]

@@ -72,6 +72,10 @@ impl WallState {
     pub fn compliance(&self) -> f64 {
         2.0 * PI * self.r_inner / self.dp_dri
     }
+    /// ln(r_o/r_i): a uniform σθ,a adds σθ,a times this to P (eq 4.14).
+    pub fn log_ratio(&self) -> f64 {
+        (self.r_outer / self.r_inner).ln()
+    }
 }
 
 /// The wall of one vessel: stress-free geometry, material and quadrature.
@@ -266,10 +270,10 @@ impl Wall {
 
     /// The state `s` with the active stress's slope dσθ,a/dλθ changed by `d_dsigma` at the
     /// same σθ,a (e.g. from the backward-Euler tangent to the frozen-ū one): P is
-    /// unchanged, dP/dr_i moves by d_dsigma · dλθ/dr_i · ln(r_o/r_i). Saves a second pass
-    /// over the wall where only the tangent differs.
-    pub fn with_active_slope_changed(&self, s: &WallState, d_dsigma: f64) -> WallState {
-        let log = (s.r_outer / s.r_inner).ln();
+    /// unchanged, dP/dr_i moves by d_dsigma · dλθ/dr_i · ln(r_o/r_i) (`log`,
+    /// [`WallState::log_ratio`] of `s`). Saves a second pass over the wall where only the
+    /// tangent differs.
+    pub fn with_active_slope_changed(&self, s: &WallState, d_dsigma: f64, log: f64) -> WallState {
         WallState {
             dp_dri: s.dp_dri + d_dsigma * self.dlambda_dri(s.r_inner, s.r_outer) * log,
             ..*s
@@ -495,7 +499,7 @@ mod tests {
             let l = w.lambda_mid(r);
             let (a, b) = (Linear(2e5 + 1e5 * l, -1e5), Linear(2e5 - 3e5 * l, 3e5));
             let (sa, sb) = (w.state(r, &a), w.state(r, &b));
-            let swapped = w.with_active_slope_changed(&sa, 3e5 - -1e5);
+            let swapped = w.with_active_slope_changed(&sa, 3e5 - -1e5, sa.log_ratio());
             assert!((swapped.p - sb.p).abs() <= 1e-12 * sb.p.abs());
             assert!((swapped.dp_dri - sb.dp_dri).abs() <= 1e-12 * sb.dp_dri.abs());
             assert_eq!(

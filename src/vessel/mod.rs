@@ -22,7 +22,7 @@
 
 use crate::bounds::Range;
 use crate::chemomech::{self, ActiveInputs, SlidingState};
-use crate::fluid::{Bdf, ElementFlow, NodeHist, NodeLin, Segment};
+use crate::fluid::{Bdf, ElementFlow, NodalTerms, NodeHist, NodeLin, Segment};
 use crate::params::{ParamError, Params, ToneMode, Windkessel};
 use crate::signalling::{self, Interventions};
 use crate::tridiag;
@@ -303,6 +303,21 @@ impl Clone for State {
     }
 }
 
+/// The buffers of one linear solve ([`Vessel::solve_pass`]): the nodal terms and element
+/// relations, the tridiagonal system, and the nodal P and Q it gives (kept between steps,
+/// so that a step allocates nothing once they have grown).
+#[derive(Debug, Clone, Default)]
+struct Pass {
+    nodal: Vec<NodalTerms>,
+    flows: Vec<ElementFlow>,
+    sub: Vec<f64>,
+    diag: Vec<f64>,
+    sup: Vec<f64>,
+    rhs: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+}
+
 /// One self-regulated vessel.
 #[derive(Debug, Clone)]
 pub struct Vessel {
@@ -314,6 +329,11 @@ pub struct Vessel {
     state: State,
     /// The state before the current step (restored if it fails); kept to reuse its memory.
     backup: State,
+    /// The signalling network with its constants, and its decays over the last step length.
+    net: signalling::Network,
+    decays: signalling::Decays,
+    /// The buffers of the internal steps.
+    work: transient::Workspace,
 }
 
 /// A step of length `h` (finite, > 0) whose inputs are admissible at both ends (the
@@ -348,6 +368,7 @@ impl Vessel {
             viscosity: params.blood.viscosity(),
             friction: params.numerics.friction,
         };
+        let net = signalling::Network::new(&params.signalling);
         let rest = wall
             .solve(0.0, params.geometry.r_inner_lf(), &Passive)
             .map_err(|source| VesselError::Wall { node: 0, source })?;
@@ -375,7 +396,7 @@ impl Vessel {
                 interventions: Interventions::default(),
             },
             xi: vec![
-                signalling::steady_state(&params.signalling, 0.0, Interventions::default());
+                net.steady_state(0.0, Interventions::default());
                 match params.tone_mode {
                     ToneMode::Inlet => 1,
                     ToneMode::Nodewise => n + 1,
@@ -383,10 +404,7 @@ impl Vessel {
             ],
             sliding: nodes(0.0)
                 .iter()
-                .map(|_| SlidingState {
-                    u: U_INITIAL,
-                    lambda: rest.lambda_mid,
-                })
+                .map(|_| SlidingState::at_rest(U_INITIAL, rest.lambda_mid))
                 .collect(),
             a_rate: nodes(0.0),
         };
@@ -397,6 +415,9 @@ impl Vessel {
             seg,
             backup: state.clone(),
             state,
+            decays: net.decays(params.numerics.dt_max),
+            net,
+            work: transient::Workspace::default(),
         })
     }
 
@@ -452,21 +473,34 @@ impl Vessel {
         }
     }
 
-    /// Solve the linear pressure system for one pass; returns nodal P, Q and P_Z.
+    /// Solve the linear pressure system for one pass into `pass` (nodal P, Q); returns P_Z.
     fn solve_pass(
         &self,
         bdf: &Bdf,
         lin: &[NodeLin],
         hist: &[NodeHist],
         bc: &Inputs,
-    ) -> Result<(Vec<f64>, Vec<f64>, f64), VesselError> {
+        pass: &mut Pass,
+    ) -> Result<f64, VesselError> {
         let n = self.seg.n_elements;
-        let flows: Vec<ElementFlow> = self.seg.element_flows(bdf, lin, hist);
+        let Pass {
+            nodal,
+            flows,
+            sub,
+            diag,
+            sup,
+            rhs,
+            p,
+            q,
+        } = pass;
+        self.seg.element_flows_into(bdf, lin, hist, nodal, flows);
         let wk = self.wk;
         let with_wk = wk.enabled;
         let nu = if with_wk { n + 1 } else { n - 1 };
-        let (mut sub, mut diag, mut sup, mut rhs) =
-            (vec![0.0; nu], vec![0.0; nu], vec![0.0; nu], vec![0.0; nu]);
+        for v in [&mut *sub, &mut *diag, &mut *sup, &mut *rhs] {
+            v.clear();
+            v.resize(nu, 0.0);
+        }
         // internal nodes j = 1..n−1: Q2 of element j−1 arriving = Q1 of element j leaving
         for j in 1..n {
             let (l, r) = (&flows[j - 1], &flows[j]);
@@ -502,11 +536,11 @@ impl Vessel {
             rhs[n] = row.rhs;
         }
         if nu > 0 {
-            tridiag::solve(&sub, &mut diag, &sup, &mut rhs).ok_or(VesselError::Singular {
+            tridiag::solve(sub, diag, sup, rhs).ok_or(VesselError::Singular {
                 dt: 1.0 / bdf.inv_dt,
             })?;
         }
-        let mut p = Vec::with_capacity(n + 1);
+        p.clear();
         p.push(bc.p_in);
         p.extend_from_slice(&rhs[..n - 1]);
         let p_z = if with_wk {
@@ -516,18 +550,19 @@ impl Vessel {
             p.push(bc.p_out);
             bc.p_out
         };
-        let mut q = vec![0.0; n + 1];
+        q.clear();
+        q.resize(n + 1, 0.0);
         q[0] = flows[0].q1(p[0], p[1]);
         for j in 1..n {
             q[j] = 0.5 * (flows[j - 1].q2(p[j - 1], p[j]) + flows[j].q1(p[j], p[j + 1]));
         }
         q[n] = flows[n - 1].q2(p[n - 1], p[n]);
-        if p.iter().chain(&q).any(|v| !v.is_finite()) || !p_z.is_finite() {
+        if p.iter().chain(q.iter()).any(|v| !v.is_finite()) || !p_z.is_finite() {
             return Err(VesselError::Singular {
                 dt: 1.0 / bdf.inv_dt,
             });
         }
-        Ok((p, q, p_z))
+        Ok(p_z)
     }
 
     /// Wall solves at every node for pressures `p` under external pressure `p_ext`.
@@ -546,16 +581,25 @@ impl Vessel {
 
     /// Coefficients for the next pass: A, C_A of the walls at pressures `p`, flows `q`.
     fn linearisation(p: &[f64], q: &[f64], walls: &[WallState]) -> Vec<NodeLin> {
-        walls
-            .iter()
-            .zip(p.iter().zip(q))
-            .map(|(w, (&p, &q))| NodeLin {
-                a: w.area(),
-                c: w.compliance(),
-                q,
-                p,
-            })
-            .collect()
+        let mut lin = Vec::with_capacity(walls.len());
+        Self::linearisation_into(p, q, walls, &mut lin);
+        lin
+    }
+
+    /// [`Vessel::linearisation`] into `lin`.
+    fn linearisation_into(p: &[f64], q: &[f64], walls: &[WallState], lin: &mut Vec<NodeLin>) {
+        lin.clear();
+        lin.extend(
+            walls
+                .iter()
+                .zip(p.iter().zip(q))
+                .map(|(w, (&p, &q))| NodeLin {
+                    a: w.area(),
+                    c: w.compliance(),
+                    q,
+                    p,
+                }),
+        );
     }
 
     /// The 1D model holds for subcritical flow only: the speed index u/c, with the wave

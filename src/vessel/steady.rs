@@ -2,7 +2,7 @@
 //! Picard solve of the steady equations with each node's stable wall + sliding root, and,
 //! where it fails, continuation in time from a uniform-pressure state.
 
-use super::{Inputs, Vessel, VesselError, U_INITIAL};
+use super::{Inputs, Pass, Vessel, VesselError, U_INITIAL};
 use crate::chemomech::{self, ActiveInputs, ChemoParams, FrozenActive, SlidingState};
 use crate::fluid::{Bdf, NodeHist};
 use crate::params::ToneMode;
@@ -55,14 +55,7 @@ impl Vessel {
         let chemo: &ChemoParams = &self.params.chemo;
         if chemomech::steady_at_sliding(chemo, chemo.u_opt, &inputs).is_none() {
             let w = self.solve_wall(node, p, guess)?;
-            return Ok((
-                w,
-                SlidingState {
-                    u: U_INITIAL,
-                    lambda: w.lambda_mid,
-                },
-                None,
-            ));
+            return Ok((w, SlidingState::at_rest(U_INITIAL, w.lambda_mid), None));
         }
         let residual = |l: f64, sigma: f64| {
             work.set(work.get() + 1);
@@ -90,29 +83,17 @@ impl Vessel {
             u: st.u,
         };
         let ws = self.wall.state(ri, &frozen);
-        Ok((
-            ws,
-            SlidingState {
-                u: st.u,
-                lambda: ws.lambda_mid,
-            },
-            cell,
-        ))
+        Ok((ws, SlidingState::at_rest(st.u, ws.lambda_mid), cell))
     }
 
     /// Steady signalling for nodal pressures `p` (absolute) under `inputs`.
     fn steady_signalling(&self, p: &[f64], inputs: &Inputs) -> Vec<signalling::State> {
-        let sig = &self.params.signalling;
         let iv = inputs.interventions;
         match self.params.tone_mode {
-            ToneMode::Inlet => vec![signalling::steady_state(
-                sig,
-                inputs.p_in - inputs.p_ext,
-                iv,
-            )],
+            ToneMode::Inlet => vec![self.net.steady_state(inputs.p_in - inputs.p_ext, iv)],
             ToneMode::Nodewise => p
                 .iter()
-                .map(|&pj| signalling::steady_state(sig, pj - inputs.p_ext, iv))
+                .map(|&pj| self.net.steady_state(pj - inputs.p_ext, iv))
                 .collect(),
         }
     }
@@ -132,10 +113,7 @@ impl Vessel {
             let walls = self.solve_walls(p, inputs.p_ext, guess)?;
             let sliding = walls
                 .iter()
-                .map(|w| SlidingState {
-                    u: U_INITIAL,
-                    lambda: w.lambda_mid,
-                })
+                .map(|w| SlidingState::at_rest(U_INITIAL, w.lambda_mid))
                 .collect();
             return Ok((walls, sliding, xi, vec![None; p.len()]));
         }
@@ -290,12 +268,14 @@ impl Vessel {
             };
             n + 1
         ];
+        let mut pass = Pass::default();
         let scale = inputs.p_in.abs().max(MMHG);
         let (mut omega, mut last): (f64, f64) = (1.0, f64::INFINITY);
         let max_iter = MAX_STEADY_ITERATIONS;
         for it in 0..max_iter {
             let lin = Self::linearisation(&p, &q, &walls);
-            let (p_new, q_new, pz_new) = self.solve_pass(&Bdf::steady(), &lin, &hist, inputs)?;
+            let pz_new = self.solve_pass(&Bdf::steady(), &lin, &hist, inputs, &mut pass)?;
+            let (p_new, q_new) = (std::mem::take(&mut pass.p), std::mem::take(&mut pass.q));
             let dp = p_new
                 .iter()
                 .zip(&p)
