@@ -9,6 +9,10 @@
 use crate::params::{Geometry, Material};
 pub use crate::quadrature::{simpson_weight, Rule};
 use std::f64::consts::PI;
+use std::sync::Arc;
+
+mod table;
+pub use table::PassiveTable;
 
 /// Why the wall could not carry a pressure.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -91,6 +95,8 @@ pub struct Wall {
     /// Quadrature points across the thickness.
     points: Vec<Point>,
     energy: Energy,
+    /// The passive law tabulated (shared by the clones of a vessel); None: integrate.
+    table: Option<Arc<PassiveTable>>,
 }
 
 /// One quadrature point across the thickness, with what eq 2.45 needs there that does
@@ -180,7 +186,7 @@ impl Wall {
             })
             .collect();
         let m = material;
-        Wall {
+        let mut wall = Wall {
             r_i_sf,
             h,
             kappa: geometry.kappa,
@@ -197,7 +203,40 @@ impl Wall {
                 lz2_sin2: (geometry.lambda_z * m.phi.sin()).powi(2),
                 lz2: geometry.lambda_z * geometry.lambda_z,
             },
+            table: None,
+        };
+        let table = PassiveTable::build(|r| wall.passive_integral(r), geometry.r_inner_lf(), m.c);
+        wall.table = table.map(Arc::new);
+        wall
+    }
+
+    /// The passive part of eq 2.45 at inner radius r_i: (P_pass, dP_pass/dr_i), from the
+    /// table where it covers r_i, else [`Wall::passive_integral`].
+    #[inline]
+    pub fn passive(&self, r_inner: f64) -> (f64, f64) {
+        match self.table.as_ref().and_then(|t| t.eval(r_inner)) {
+            Some(v) => v,
+            None => self.passive_integral(r_inner),
         }
+    }
+
+    /// The passive part of eq 2.45 by the quadrature rule across the thickness.
+    pub fn passive_integral(&self, r_inner: f64) -> (f64, f64) {
+        let (mut p, mut dp) = (0.0, 0.0);
+        let ri2 = r_inner * r_inner;
+        for q in &self.points {
+            let r = (q.r2_offset + ri2).sqrt(); // eq 2.31
+            let inv_r = 1.0 / r;
+            let (g, dg) = passive_integrand(&self.energy, q, r, inv_r);
+            p += q.w * g;
+            dp += q.w * dg * r_inner * inv_r; // dr/dr_i = r_i / r at fixed R
+        }
+        (p, dp)
+    }
+
+    /// The inner radii where the passive law is tabulated (None: integrated everywhere).
+    pub fn table_range(&self) -> Option<(f64, f64)> {
+        self.table.as_ref().map(|t| t.range())
     }
 
     /// Loaded radius of the material point at stress-free radius R (eq 2.31).
@@ -235,15 +274,7 @@ impl Wall {
 
     /// P − P_ext and dP/dr_i at inner radius r_i (eq 2.45 with eq 4.14's active term).
     pub fn state(&self, r_inner: f64, active: &impl ActiveStress) -> WallState {
-        let (mut p, mut dp) = (0.0, 0.0);
-        let ri2 = r_inner * r_inner;
-        for q in &self.points {
-            let r = (q.r2_offset + ri2).sqrt(); // eq 2.31
-            let inv_r = 1.0 / r;
-            let (g, dg) = passive_integrand(&self.energy, q, r, inv_r);
-            p += q.w * g;
-            dp += q.w * dg * r_inner * inv_r; // dr/dr_i = r_i / r at fixed R
-        }
+        let (mut p, mut dp) = self.passive(r_inner);
         let r_outer = self.outer_radius(r_inner);
         let lambda_mid = self.lambda_of(r_inner, r_outer);
         // uniform σθ,a: ∫ σ/(λθ λz r) dR = σ ∫ dr/r = σ ln(r_o/r_i), exactly
