@@ -4,6 +4,7 @@ named-vessel presets (or any grid of parameters), one task per point.
     .venv/bin/python examples/sweep.py                      # LocalCluster, 2 workers
     .venv/bin/python examples/sweep.py --workers 4 --out target/sweep
     .venv/bin/python examples/sweep.py --scheduler tcp://host:8786
+    .venv/bin/python examples/sweep.py --bench              # throughput: 1 and 2 workers
 
 Every task initialises one FMU instance at its point (the steady state for its inputs)
 and reads its outputs. The FMU is sent to the workers once (scattered, broadcast) and
@@ -183,12 +184,41 @@ def write(rows, out):
     plt.close(fig)
 
 
+def bench(repeat=3):
+    """Prints the sweep's throughput (points per second) in this process and on local
+    clusters of 1 and 2 workers, with the machine; the default grid `repeat` times. A
+    benchmark that prints figures, not a timed test."""
+    import os
+    import platform
+    import time
+    from distributed import Client, LocalCluster
+    grid = autoregulation_grid() * repeat
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, "
+          f"Python {platform.python_version()}; {len(grid)} points")
+    t0 = time.perf_counter()
+    sweep(grid, None, progress=False)
+    took = time.perf_counter() - t0
+    print(f"in this process: {len(grid) / took:.1f} points/s")
+    for workers in (1, 2):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, dashboard_address=None)
+        with cluster, Client(cluster) as client:
+            sweep(grid[:workers], client, progress=False)  # workers unzip the FMU
+            t0 = time.perf_counter()
+            sweep(grid, client, progress=False)
+            took = time.perf_counter() - t0
+        print(f"LocalCluster, {workers} worker(s): {len(grid) / took:.1f} points/s")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scheduler", help="address of a Dask scheduler (default: a LocalCluster)")
     ap.add_argument("--workers", type=int, default=2, help="workers of the LocalCluster")
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "target" / "sweep")
+    ap.add_argument("--bench", action="store_true",
+                    help="print the throughput in this process and with 1 and 2 workers")
     args = ap.parse_args(argv)
+    if args.bench:
+        return bench()
     from distributed import Client, LocalCluster
     if args.scheduler:
         client = Client(args.scheduler)
