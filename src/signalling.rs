@@ -30,8 +30,9 @@ impl Activation {
     }
 
     /// χ(x) of eq 3.9, with χ(0) = χ₀ and χ(1) = 1 (eq 3.10). Negative x counts as 0;
-    /// NaN propagates. Evaluated in logs, so finite and NaN-free for any x ≥ 0 and any
-    /// finite K, n > 0 (n = 521.5 and K = 6413 overflow xⁿ, Kⁿ if computed directly).
+    /// NaN propagates. Evaluated without xⁿ and Kⁿ (`Hill::gain`), so finite and
+    /// NaN-free for any x ≥ 0 and any finite K, n > 0 (n = 521.5 and K = 6413 overflow
+    /// xⁿ, Kⁿ if computed directly).
     pub fn eval(&self, x: f64) -> f64 {
         Hill::new(self).eval(x)
     }
