@@ -31,10 +31,14 @@ use crate::wall::{Passive, Wall, WallError, WallState};
 use crate::windkessel::WkHistory;
 
 mod adaptive;
+mod outputs;
+mod state;
 mod steady;
 mod transient;
 
 pub use adaptive::{StepStats, MIN_DT};
+pub use outputs::Outputs;
+pub use state::{Inputs, State};
 
 pub use steady::{MAX_CONTINUATION_SUBSTEPS, MAX_STEADY_ITERATIONS, STEADY_EVALUATIONS_PER_NODE};
 
@@ -88,221 +92,6 @@ pub const MAX_SUBSTEPS: f64 = 1e6;
 /// (ch. 4.2.2: ū = 10⁻³), the rest sliding of the relaxed lattice.
 pub const U_INITIAL: f64 = crate::chemomech::U_REST;
 
-/// Boundary pressures [dyn/cm²] (absolute; the wall carries P − p_ext) and the
-/// pharmacological conditions (switchable at any communication point).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Inputs {
-    pub p_in: f64,
-    pub p_out: f64,
-    pub p_venous: f64,
-    pub p_ext: f64,
-    /// Calcium-free bath, H1152, GF109203X (ch. 4.3.1). Not a pressure: not in
-    /// [`Inputs::NAMES`] / [`Inputs::values`], carried unchanged by [`Inputs::advanced`].
-    #[serde(default)]
-    pub interventions: Interventions,
-}
-
-impl Inputs {
-    /// Admissible absolute pressure inputs [dyn/cm²]: −50 to 1000 mmHg.
-    pub const PRESSURE: Range = Range::new(-50.0 * MMHG, 1000.0 * MMHG, "−50 to 1000 mmHg");
-
-    /// Names in the order of [`Inputs::values`].
-    pub const NAMES: [&'static str; 4] = ["p_in", "p_out", "p_venous", "p_ext"];
-
-    pub fn values(&self) -> [f64; 4] {
-        [self.p_in, self.p_out, self.p_venous, self.p_ext]
-    }
-
-    /// The constant rate that takes the pressures from `self` to `end` in time `h`
-    /// (first-order input interpolation over a step); the interventions of `self` are kept.
-    pub fn rate_towards(&self, end: &Inputs, h: f64) -> Inputs {
-        Inputs {
-            p_in: (end.p_in - self.p_in) / h,
-            p_out: (end.p_out - self.p_out) / h,
-            p_venous: (end.p_venous - self.p_venous) / h,
-            p_ext: (end.p_ext - self.p_ext) / h,
-            interventions: self.interventions,
-        }
-    }
-
-    /// Inputs + rate · t, per pressure; the interventions of `self` are kept.
-    pub fn advanced(&self, rate: &Inputs, t: f64) -> Inputs {
-        Inputs {
-            p_in: self.p_in + rate.p_in * t,
-            p_out: self.p_out + rate.p_out * t,
-            p_venous: self.p_venous + rate.p_venous * t,
-            p_ext: self.p_ext + rate.p_ext * t,
-            interventions: self.interventions,
-        }
-    }
-
-    /// Every pressure finite and within [`Inputs::PRESSURE`].
-    pub fn validate(&self) -> Result<(), VesselError> {
-        for (name, v) in Self::NAMES.iter().zip(self.values()) {
-            if !v.is_finite() {
-                return Err(VesselError::Input {
-                    name,
-                    value: 0.1 * v,
-                    reason: "not a finite number",
-                });
-            }
-            if !Self::PRESSURE.within(v) {
-                return Err(VesselError::Input {
-                    name,
-                    value: 0.1 * v,
-                    reason: "outside the admissible range −50 to 1000 mmHg",
-                });
-            }
-        }
-        Ok(())
-    }
-}
-
-impl Default for Inputs {
-    /// The thesis's transient start: 60 mmHg in, 59 mmHg out (ΔP = 1 mmHg), Windkessel
-    /// distal pressures 10 mmHg venous and 0 external (ch. 5.3-5.4); control (no
-    /// intervention).
-    fn default() -> Self {
-        Inputs {
-            p_in: 60.0 * MMHG,
-            p_out: 59.0 * MMHG,
-            p_venous: 10.0 * MMHG,
-            p_ext: 0.0,
-            interventions: Interventions::default(),
-        }
-    }
-}
-
-/// Outputs (CGS). Flows, volume and compliance are those of the bed of `n_parallel`
-/// vessels, resistance the bed's; areas, diameters, stresses and states are one vessel's.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Outputs {
-    /// Flow into the inlet [cm³/s].
-    pub q_in: f64,
-    /// Flow out of the vessel outlet [cm³/s].
-    pub q_out: f64,
-    /// Flow out of the Windkessel into the venous side (q_out without Windkessel).
-    pub q_venous: f64,
-    pub a_in: f64,
-    pub a_out: f64,
-    /// Length-averaged lumen area [cm²].
-    pub a_mean: f64,
-    pub d_inner_mean: f64,
-    pub d_outer_mean: f64,
-    /// Volume compliance ∫ C_A dz [cm⁵/dyn].
-    pub compliance: f64,
-    /// Viscous (Poiseuille) resistance ∫ 8πμ/A² dz [dyn·s/cm⁵].
-    pub resistance: f64,
-    /// Lumen volume ∫ A dz [cm³].
-    pub volume: f64,
-    /// Pressure at the vessel outlet [dyn/cm²].
-    pub p_outlet: f64,
-    /// Windkessel node pressure (p_outlet without Windkessel).
-    pub p_wk: f64,
-    /// Signalling states ξ0 … ξ6 (Ca²⁺, ROK, pHSP27, pMLCP, pCofilin, pLC20, G-actin) [-];
-    /// length-averaged over the nodes in node-wise tone mode.
-    pub xi: [f64; 7],
-    /// F-actin fraction 1 − ξ6 [-].
-    pub f_actin: f64,
-    /// Attached cross-bridge fraction n_AMp = 0.55 ξ5 [-] (0 with `active = false`).
-    pub n_amp: f64,
-    /// Normalised filament sliding ū_fs [-], length-averaged.
-    pub u_fs: f64,
-    /// Mid-wall active circumferential Cauchy stress σθ,a [dyn/cm²], length-averaged.
-    pub active_stress: f64,
-    /// pSE stiffness k_pSE (eq 4.15) [dyn/cm], length-averaged (0 with `active = false`).
-    pub k_pse: f64,
-}
-
-/// The instance state: everything a step reads and writes (cheap to clone, so a failed
-/// step can be undone and an FMU state saved).
-#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct State {
-    pub time: f64,
-    pub p: Vec<f64>,
-    pub q: Vec<f64>,
-    pub a: Vec<f64>,
-    pub c: Vec<f64>,
-    pub r_inner: Vec<f64>,
-    pub r_outer: Vec<f64>,
-    /// External pressure at which `a` was solved.
-    pub p_ext: f64,
-    pub a_prev: Vec<f64>,
-    pub q_prev: Vec<f64>,
-    /// Previous step length (None: the next step is BDF1).
-    pub dt_prev: Option<f64>,
-    /// The error-controlled steps' next internal step (None: start from dt_max).
-    #[serde(default)]
-    pub dt_next: Option<f64>,
-    pub p_z: f64,
-    pub wk: WkHistory,
-    /// Boundary pressures the state was last solved for.
-    pub inputs: Inputs,
-    /// Signalling states: one entry ([`ToneMode::Inlet`]) or one per node (node-wise).
-    #[serde(default)]
-    pub xi: Vec<signalling::State>,
-    /// Filament sliding ū and the mid-wall stretch it was solved with, per node.
-    #[serde(default)]
-    pub sliding: Vec<SlidingState>,
-    /// Rate of area change at fixed pressure from the active state (sliding and
-    /// signalling) over the last step, per node [cm²/s]; 0 at a steady state and for the
-    /// passive wall. The next step's first linearisation predicts A^n + this · Δt.
-    #[serde(default)]
-    pub a_rate: Vec<f64>,
-}
-
-// Clone by hand for `clone_from`, which reuses the vectors' memory (the backup of every
-// step, [`Vessel::step`], allocates nothing). The pattern names every field without `..`,
-// so a new field does not compile until it is copied here too.
-impl Clone for State {
-    fn clone(&self) -> Self {
-        let mut s = State::default();
-        s.clone_from(self);
-        s
-    }
-
-    fn clone_from(&mut self, source: &Self) {
-        let State {
-            time,
-            p,
-            q,
-            a,
-            c,
-            r_inner,
-            r_outer,
-            p_ext,
-            a_prev,
-            q_prev,
-            dt_prev,
-            dt_next,
-            p_z,
-            wk,
-            inputs,
-            xi,
-            sliding,
-            a_rate,
-        } = source;
-        self.time = *time;
-        self.p.clone_from(p);
-        self.q.clone_from(q);
-        self.a.clone_from(a);
-        self.c.clone_from(c);
-        self.r_inner.clone_from(r_inner);
-        self.r_outer.clone_from(r_outer);
-        self.p_ext = *p_ext;
-        self.a_prev.clone_from(a_prev);
-        self.q_prev.clone_from(q_prev);
-        self.dt_prev = *dt_prev;
-        self.dt_next = *dt_next;
-        self.p_z = *p_z;
-        self.wk = *wk;
-        self.inputs = *inputs;
-        self.xi.clone_from(xi);
-        self.sliding.clone_from(sliding);
-        self.a_rate.clone_from(a_rate);
-    }
-}
-
 /// The buffers of one linear solve ([`Vessel::solve_pass`]): the nodal terms and element
 /// relations, the tridiagonal system, and the nodal P and Q it gives (kept between steps,
 /// so that a step allocates nothing once they have grown).
@@ -344,15 +133,6 @@ fn check_step(h: f64, start: &Inputs, rate: &Inputs) -> Result<(), VesselError> 
     }
     start.validate()?;
     start.advanced(rate, h).validate()
-}
-
-/// Trapezoidal mean over the nodes.
-fn mean(v: &[f64]) -> f64 {
-    let n = v.len() - 1;
-    if n == 0 {
-        return v[0];
-    }
-    (v.iter().sum::<f64>() - 0.5 * (v[0] + v[n])) / n as f64
 }
 
 impl Vessel {
@@ -652,65 +432,6 @@ impl Vessel {
         }
         self.state.time = t0 + h;
         Ok(())
-    }
-
-    /// Current outputs.
-    pub fn outputs(&self) -> Outputs {
-        let st = &self.state;
-        let n = self.seg.n_elements;
-        let length = self.params.geometry.length;
-        let wk = self.wk;
-        let inv_a2: Vec<f64> = st.a.iter().map(|a| self.seg.friction_coeff(*a)).collect();
-        let d_in: Vec<f64> = st.r_inner.iter().map(|r| 2.0 * r).collect();
-        let d_out: Vec<f64> = st.r_outer.iter().map(|r| 2.0 * r).collect();
-        let p_outlet = st.p[n];
-        let nodes = st.a.len();
-        // inlet mode: one signalling state, reported as is; node-wise: length averages
-        let xi_nodes: Vec<&signalling::State> =
-            (0..nodes).map(|j| Self::xi_at(&st.xi, j)).collect();
-        let avg = |f: &dyn Fn(usize) -> f64| -> f64 {
-            if st.xi.len() == 1 {
-                f(0)
-            } else {
-                mean(&(0..nodes).map(f).collect::<Vec<_>>())
-            }
-        };
-        let xi: [f64; 7] = std::array::from_fn(|i| avg(&|j| xi_nodes[j][i]));
-        let act: Vec<ActiveInputs> = xi_nodes.iter().map(|x| self.active_inputs(x)).collect();
-        let sigma: Vec<f64> = act
-            .iter()
-            .zip(&st.sliding)
-            .map(|(a, s)| chemomech::active_cauchy(&self.params.chemo, s.lambda, s.u, a))
-            .collect();
-        // a bed of n_parallel vessels: flows, volume and compliance n times one vessel's,
-        // resistance 1/n; everything else is one vessel's
-        let bed = self.params.n_parallel;
-        Outputs {
-            q_in: st.q[0] * bed,
-            q_out: st.q[n] * bed,
-            q_venous: bed
-                * if wk.enabled {
-                    wk.q_venous(st.p_z, st.inputs.p_venous)
-                } else {
-                    st.q[n]
-                },
-            a_in: st.a[0],
-            a_out: st.a[n],
-            a_mean: mean(&st.a),
-            d_inner_mean: mean(&d_in),
-            d_outer_mean: mean(&d_out),
-            compliance: mean(&st.c) * length * bed,
-            resistance: mean(&inv_a2) * length / bed,
-            volume: mean(&st.a) * length * bed,
-            p_outlet,
-            p_wk: if wk.enabled { st.p_z } else { p_outlet },
-            xi,
-            f_actin: 1.0 - xi[signalling::GACTIN],
-            n_amp: avg(&|j| act[j].n_amp),
-            u_fs: mean(&st.sliding.iter().map(|s| s.u).collect::<Vec<_>>()),
-            active_stress: mean(&sigma),
-            k_pse: avg(&|j| act[j].k_pse),
-        }
     }
 }
 

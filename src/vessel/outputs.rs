@@ -1,0 +1,114 @@
+//! What a vessel reports: its outputs, length averages over the nodes.
+
+use super::*;
+
+/// Outputs (CGS). Flows, volume and compliance are those of the bed of `n_parallel`
+/// vessels, resistance the bed's; areas, diameters, stresses and states are one vessel's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    /// Flow into the inlet [cm³/s].
+    pub q_in: f64,
+    /// Flow out of the vessel outlet [cm³/s].
+    pub q_out: f64,
+    /// Flow out of the Windkessel into the venous side (q_out without Windkessel).
+    pub q_venous: f64,
+    pub a_in: f64,
+    pub a_out: f64,
+    /// Length-averaged lumen area [cm²].
+    pub a_mean: f64,
+    pub d_inner_mean: f64,
+    pub d_outer_mean: f64,
+    /// Volume compliance ∫ C_A dz [cm⁵/dyn].
+    pub compliance: f64,
+    /// Viscous (Poiseuille) resistance ∫ 8πμ/A² dz [dyn·s/cm⁵].
+    pub resistance: f64,
+    /// Lumen volume ∫ A dz [cm³].
+    pub volume: f64,
+    /// Pressure at the vessel outlet [dyn/cm²].
+    pub p_outlet: f64,
+    /// Windkessel node pressure (p_outlet without Windkessel).
+    pub p_wk: f64,
+    /// Signalling states ξ0 … ξ6 (Ca²⁺, ROK, pHSP27, pMLCP, pCofilin, pLC20, G-actin) [-];
+    /// length-averaged over the nodes in node-wise tone mode.
+    pub xi: [f64; 7],
+    /// F-actin fraction 1 − ξ6 [-].
+    pub f_actin: f64,
+    /// Attached cross-bridge fraction n_AMp = 0.55 ξ5 [-] (0 with `active = false`).
+    pub n_amp: f64,
+    /// Normalised filament sliding ū_fs [-], length-averaged.
+    pub u_fs: f64,
+    /// Mid-wall active circumferential Cauchy stress σθ,a [dyn/cm²], length-averaged.
+    pub active_stress: f64,
+    /// pSE stiffness k_pSE (eq 4.15) [dyn/cm], length-averaged (0 with `active = false`).
+    pub k_pse: f64,
+}
+
+impl Vessel {
+    /// Current outputs.
+    pub fn outputs(&self) -> Outputs {
+        let st = &self.state;
+        let n = self.seg.n_elements;
+        let length = self.params.geometry.length;
+        let wk = self.wk;
+        let inv_a2: Vec<f64> = st.a.iter().map(|a| self.seg.friction_coeff(*a)).collect();
+        let d_in: Vec<f64> = st.r_inner.iter().map(|r| 2.0 * r).collect();
+        let d_out: Vec<f64> = st.r_outer.iter().map(|r| 2.0 * r).collect();
+        let p_outlet = st.p[n];
+        let nodes = st.a.len();
+        // inlet mode: one signalling state, reported as is; node-wise: length averages
+        let xi_nodes: Vec<&signalling::State> =
+            (0..nodes).map(|j| Self::xi_at(&st.xi, j)).collect();
+        let avg = |f: &dyn Fn(usize) -> f64| -> f64 {
+            if st.xi.len() == 1 {
+                f(0)
+            } else {
+                mean(&(0..nodes).map(f).collect::<Vec<_>>())
+            }
+        };
+        let xi: [f64; 7] = std::array::from_fn(|i| avg(&|j| xi_nodes[j][i]));
+        let act: Vec<ActiveInputs> = xi_nodes.iter().map(|x| self.active_inputs(x)).collect();
+        let sigma: Vec<f64> = act
+            .iter()
+            .zip(&st.sliding)
+            .map(|(a, s)| chemomech::active_cauchy(&self.params.chemo, s.lambda, s.u, a))
+            .collect();
+        // a bed of n_parallel vessels: flows, volume and compliance n times one vessel's,
+        // resistance 1/n; everything else is one vessel's
+        let bed = self.params.n_parallel;
+        Outputs {
+            q_in: st.q[0] * bed,
+            q_out: st.q[n] * bed,
+            q_venous: bed
+                * if wk.enabled {
+                    wk.q_venous(st.p_z, st.inputs.p_venous)
+                } else {
+                    st.q[n]
+                },
+            a_in: st.a[0],
+            a_out: st.a[n],
+            a_mean: mean(&st.a),
+            d_inner_mean: mean(&d_in),
+            d_outer_mean: mean(&d_out),
+            compliance: mean(&st.c) * length * bed,
+            resistance: mean(&inv_a2) * length / bed,
+            volume: mean(&st.a) * length * bed,
+            p_outlet,
+            p_wk: if wk.enabled { st.p_z } else { p_outlet },
+            xi,
+            f_actin: 1.0 - xi[signalling::GACTIN],
+            n_amp: avg(&|j| act[j].n_amp),
+            u_fs: mean(&st.sliding.iter().map(|s| s.u).collect::<Vec<_>>()),
+            active_stress: mean(&sigma),
+            k_pse: avg(&|j| act[j].k_pse),
+        }
+    }
+}
+
+/// Trapezoidal mean over the nodes.
+fn mean(v: &[f64]) -> f64 {
+    let n = v.len() - 1;
+    if n == 0 {
+        return v[0];
+    }
+    (v.iter().sum::<f64>() - 0.5 * (v[0] + v[n])) / n as f64
+}

@@ -1,0 +1,177 @@
+//! What a vessel reads and keeps: its boundary inputs and its state between steps.
+
+use super::*;
+
+/// Boundary pressures [dyn/cm²] (absolute; the wall carries P − p_ext) and the
+/// pharmacological conditions (switchable at any communication point).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Inputs {
+    pub p_in: f64,
+    pub p_out: f64,
+    pub p_venous: f64,
+    pub p_ext: f64,
+    /// Calcium-free bath, H1152, GF109203X (ch. 4.3.1). Not a pressure: not in
+    /// [`Inputs::NAMES`] / [`Inputs::values`], carried unchanged by [`Inputs::advanced`].
+    #[serde(default)]
+    pub interventions: Interventions,
+}
+
+impl Inputs {
+    /// Admissible absolute pressure inputs [dyn/cm²]: −50 to 1000 mmHg.
+    pub const PRESSURE: Range = Range::new(-50.0 * MMHG, 1000.0 * MMHG, "−50 to 1000 mmHg");
+
+    /// Names in the order of [`Inputs::values`].
+    pub const NAMES: [&'static str; 4] = ["p_in", "p_out", "p_venous", "p_ext"];
+
+    pub fn values(&self) -> [f64; 4] {
+        [self.p_in, self.p_out, self.p_venous, self.p_ext]
+    }
+
+    /// The constant rate that takes the pressures from `self` to `end` in time `h`
+    /// (first-order input interpolation over a step); the interventions of `self` are kept.
+    pub fn rate_towards(&self, end: &Inputs, h: f64) -> Inputs {
+        Inputs {
+            p_in: (end.p_in - self.p_in) / h,
+            p_out: (end.p_out - self.p_out) / h,
+            p_venous: (end.p_venous - self.p_venous) / h,
+            p_ext: (end.p_ext - self.p_ext) / h,
+            interventions: self.interventions,
+        }
+    }
+
+    /// Inputs + rate · t, per pressure; the interventions of `self` are kept.
+    pub fn advanced(&self, rate: &Inputs, t: f64) -> Inputs {
+        Inputs {
+            p_in: self.p_in + rate.p_in * t,
+            p_out: self.p_out + rate.p_out * t,
+            p_venous: self.p_venous + rate.p_venous * t,
+            p_ext: self.p_ext + rate.p_ext * t,
+            interventions: self.interventions,
+        }
+    }
+
+    /// Every pressure finite and within [`Inputs::PRESSURE`].
+    pub fn validate(&self) -> Result<(), VesselError> {
+        for (name, v) in Self::NAMES.iter().zip(self.values()) {
+            if !v.is_finite() {
+                return Err(VesselError::Input {
+                    name,
+                    value: 0.1 * v,
+                    reason: "not a finite number",
+                });
+            }
+            if !Self::PRESSURE.within(v) {
+                return Err(VesselError::Input {
+                    name,
+                    value: 0.1 * v,
+                    reason: "outside the admissible range −50 to 1000 mmHg",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for Inputs {
+    /// The thesis's transient start: 60 mmHg in, 59 mmHg out (ΔP = 1 mmHg), Windkessel
+    /// distal pressures 10 mmHg venous and 0 external (ch. 5.3-5.4); control (no
+    /// intervention).
+    fn default() -> Self {
+        Inputs {
+            p_in: 60.0 * MMHG,
+            p_out: 59.0 * MMHG,
+            p_venous: 10.0 * MMHG,
+            p_ext: 0.0,
+            interventions: Interventions::default(),
+        }
+    }
+}
+
+/// The instance state: everything a step reads and writes (cheap to clone, so a failed
+/// step can be undone and an FMU state saved).
+#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct State {
+    pub time: f64,
+    pub p: Vec<f64>,
+    pub q: Vec<f64>,
+    pub a: Vec<f64>,
+    pub c: Vec<f64>,
+    pub r_inner: Vec<f64>,
+    pub r_outer: Vec<f64>,
+    /// External pressure at which `a` was solved.
+    pub p_ext: f64,
+    pub a_prev: Vec<f64>,
+    pub q_prev: Vec<f64>,
+    /// Previous step length (None: the next step is BDF1).
+    pub dt_prev: Option<f64>,
+    /// The error-controlled steps' next internal step (None: start from dt_max).
+    #[serde(default)]
+    pub dt_next: Option<f64>,
+    pub p_z: f64,
+    pub wk: WkHistory,
+    /// Boundary pressures the state was last solved for.
+    pub inputs: Inputs,
+    /// Signalling states: one entry ([`ToneMode::Inlet`]) or one per node (node-wise).
+    #[serde(default)]
+    pub xi: Vec<signalling::State>,
+    /// Filament sliding ū and the mid-wall stretch it was solved with, per node.
+    #[serde(default)]
+    pub sliding: Vec<SlidingState>,
+    /// Rate of area change at fixed pressure from the active state (sliding and
+    /// signalling) over the last step, per node [cm²/s]; 0 at a steady state and for the
+    /// passive wall. The next step's first linearisation predicts A^n + this · Δt.
+    #[serde(default)]
+    pub a_rate: Vec<f64>,
+}
+
+// Clone by hand for `clone_from`, which reuses the vectors' memory (the backup of every
+// step, [`Vessel::step`], allocates nothing). The pattern names every field without `..`,
+// so a new field does not compile until it is copied here too.
+impl Clone for State {
+    fn clone(&self) -> Self {
+        let mut s = State::default();
+        s.clone_from(self);
+        s
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        let State {
+            time,
+            p,
+            q,
+            a,
+            c,
+            r_inner,
+            r_outer,
+            p_ext,
+            a_prev,
+            q_prev,
+            dt_prev,
+            dt_next,
+            p_z,
+            wk,
+            inputs,
+            xi,
+            sliding,
+            a_rate,
+        } = source;
+        self.time = *time;
+        self.p.clone_from(p);
+        self.q.clone_from(q);
+        self.a.clone_from(a);
+        self.c.clone_from(c);
+        self.r_inner.clone_from(r_inner);
+        self.r_outer.clone_from(r_outer);
+        self.p_ext = *p_ext;
+        self.a_prev.clone_from(a_prev);
+        self.q_prev.clone_from(q_prev);
+        self.dt_prev = *dt_prev;
+        self.dt_next = *dt_next;
+        self.p_z = *p_z;
+        self.wk = *wk;
+        self.inputs = *inputs;
+        self.xi.clone_from(xi);
+        self.sliding.clone_from(sliding);
+        self.a_rate.clone_from(a_rate);
+    }
+}
