@@ -132,17 +132,11 @@ impl Segment {
         }
     }
 
-    /// Element flow relations for every element. In steady mode friction is always
-    /// implicit (the steady solution is the same for both treatments).
-    pub fn element_flows(&self, bdf: &Bdf, lin: &[NodeLin], hist: &[NodeHist]) -> Vec<ElementFlow> {
-        let mut flows = Vec::new();
-        self.element_flows_into(bdf, lin, hist, &mut Vec::new(), &mut flows);
-        flows
-    }
-
-    /// [`Segment::element_flows`] into `flows`, with `nodal` for the nodal terms (buffers
-    /// kept between steps: no allocation once they have grown).
-    pub fn element_flows_into(
+    /// Element flow relations for every element into `flows`, with `nodal` for the nodal
+    /// terms (buffers kept between steps: no allocation once they have grown). In steady
+    /// mode friction is always implicit (the steady solution is the same for both
+    /// treatments).
+    pub fn element_flows(
         &self,
         bdf: &Bdf,
         lin: &[NodeLin],
@@ -188,7 +182,7 @@ impl Segment {
 }
 
 /// One node's terms of the element relations: mass m P + b, momentum g Q, right-hand
-/// side r ([`Segment::element_flows_into`]).
+/// side r ([`Segment::element_flows`]).
 pub type NodalTerms = (f64, f64, f64, f64);
 
 #[cfg(test)]
@@ -238,7 +232,9 @@ mod tests {
             q_now: 0.0,
             q_prev: 0.0,
         }; 2];
-        let f = seg.element_flows(&Bdf::steady(), &lin, &hist)[0];
+        let mut flows = Vec::new();
+        seg.element_flows(&Bdf::steady(), &lin, &hist, &mut Vec::new(), &mut flows);
+        let f = flows[0];
         let q = f.q1(100.0, 0.0);
         let exact = 100.0 * a * a / (8.0 * PI * 0.04 * 0.1);
         assert!((q - exact).abs() < 1e-12 * exact);

@@ -273,7 +273,7 @@ impl Vessel {
             p,
             q,
         } = pass;
-        self.seg.element_flows_into(bdf, lin, hist, nodal, flows);
+        self.seg.element_flows(bdf, lin, hist, nodal, flows);
         let wk = self.wk;
         let with_wk = wk.enabled;
         let nu = if with_wk { n + 1 } else { n - 1 };
