@@ -10,6 +10,7 @@ pub mod chemomech;
 pub mod fluid;
 pub mod fmi;
 pub mod model_description;
+pub mod models;
 pub mod params;
 pub mod presets;
 pub mod quadrature;

@@ -222,7 +222,7 @@ fn a_c_master_runs_the_packed_fmu() {
     assert!(stdout.contains("SUMMARY failures=0 "), "{stdout}");
     assert!(!stdout.contains("FAIL"), "{stdout}");
     // the FMU is this build's (rebuild with `cargo run --release -p fmu-build` if not)
-    let guid = self_regulated_vessel::model_description::guid();
+    let guid = self_regulated_vessel::models::vessel::guid();
     assert!(has(&format!("RESULT guid {guid}")), "stale FMU?\n{stdout}");
     for line in [
         "RESULT functions 34",
@@ -276,7 +276,7 @@ fn a_c_master_runs_the_packed_fmi3_fmu() {
         stdout.contains("SUMMARY failures=0 ") && !stdout.contains("FAIL"),
         "{stdout}"
     );
-    let token = self_regulated_vessel::model_description::fmi3::instantiation_token();
+    let token = self_regulated_vessel::models::vessel::instantiation_token();
     let has = |line: &str| stdout.lines().any(|l| l == line);
     assert!(
         has(&format!("RESULT token {token}")),

@@ -79,7 +79,7 @@ fn check(md: &Element, files: &HashSet<String>) {
     let guid = md.attr("guid").expect("guid");
     assert_eq!(
         guid,
-        self_regulated_vessel::model_description::guid(),
+        self_regulated_vessel::models::vessel::guid(),
         "the XML GUID is the binary's (stale FMU? run `cargo run --release -p fmu-build`)"
     );
     assert!(matches!(

@@ -44,7 +44,7 @@ fn check(md: &Element, files: &HashSet<String>) {
     assert!(md.attr("modelName").is_some_and(|n| !n.is_empty()));
     assert_eq!(
         md.attr("instantiationToken"),
-        Some(self_regulated_vessel::model_description::fmi3::instantiation_token()),
+        Some(self_regulated_vessel::models::vessel::instantiation_token()),
         "the XML's instantiationToken is the binary's (stale FMU?)"
     );
     assert!(matches!(

@@ -8,7 +8,7 @@ mod support;
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
 use fmi::traits::FmiImport;
-use self_regulated_vessel::model_description::fmi3::instantiation_token;
+use self_regulated_vessel::models::vessel::instantiation_token;
 use self_regulated_vessel::variables::fmi3 as extras;
 use support::fmu::{Fmu, OK};
 use support::{fmu3_path, rel, vr};

@@ -8,7 +8,7 @@ mod support;
 
 use fmi_sys::fmi3::*;
 use self_regulated_vessel::fmi as f;
-use self_regulated_vessel::model_description::fmi3::instantiation_token;
+use self_regulated_vessel::models::vessel::instantiation_token;
 use self_regulated_vessel::variables::fmi3::{self as extras, NODE_ARRAYS};
 use std::ffi::{c_void, CString};
 use support::fmu::{real_outputs, vr, Fmu, ERROR, OK};
@@ -403,7 +403,7 @@ fn instantiation_checks_the_interface_type_and_the_token() {
             "{log:?}"
         );
     }
-    let (c, log) = instantiate("cs", "x", self_regulated_vessel::model_description::guid());
+    let (c, log) = instantiate("cs", "x", self_regulated_vessel::models::vessel::guid());
     assert!(c.is_null());
     assert!(
         log.iter().any(|m| m.contains("instantiationToken")),

@@ -6,7 +6,7 @@ mod support;
 
 use fmi_sys::fmi2::*;
 use self_regulated_vessel::fmi as f;
-use self_regulated_vessel::model_description::guid;
+use self_regulated_vessel::models::vessel::guid;
 use self_regulated_vessel::variables::{self, Kind, Role};
 use std::ffi::{CStr, CString};
 use support::fmu::*;
@@ -720,7 +720,7 @@ fn log_categories_are_declared_and_honoured() {
     if !CAPTURE {
         return;
     }
-    let xml = self_regulated_vessel::model_description::xml();
+    let xml = self_regulated_vessel::models::vessel::xml();
     for c in [
         "logEvents",
         "logStatusWarning",
@@ -1425,6 +1425,7 @@ mod fuzz {
                             Kind::Real => v.start().unwrap_or(1.0) * 2f64.powf(scale[k]),
                             Kind::Boolean => (scale[k] > 0.0) as u8 as f64,
                             Kind::Integer => ints[k] as f64,
+                            Kind::UInt64 => unreachable!("not in the FMI 2.0 table"),
                         };
                         (*vr, x)
                     })
@@ -1439,6 +1440,7 @@ mod fuzz {
                 Kind::Real => f::fmi2SetReal(fmu.c, &vr, 1, &x),
                 Kind::Integer => f::fmi2SetInteger(fmu.c, &vr, 1, &(x as i32)),
                 Kind::Boolean => f::fmi2SetBoolean(fmu.c, &vr, 1, &(x as i32)),
+                Kind::UInt64 => unreachable!("not in the FMI 2.0 table"),
             }
         }
     }

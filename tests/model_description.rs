@@ -1,6 +1,6 @@
 //! The committed modelDescription.xml is the generated one, and it parses.
 
-use self_regulated_vessel::model_description::{fmi3, guid, xml};
+use self_regulated_vessel::models::vessel::{guid, instantiation_token, xml, xml3};
 use self_regulated_vessel::variables::{fmi3 as extras, TABLE};
 
 #[test]
@@ -52,21 +52,21 @@ fn the_fmi3_committed_copy_equals_the_generated_one() {
     );
     let committed = std::fs::read_to_string(path).expect("committed FMI 3.0 modelDescription.xml");
     assert!(
-        committed == fmi3::xml(),
+        committed == xml3(),
         "modelDescription/fmi3/modelDescription.xml is stale: run `cargo run -p fmu-build -- --write-xml`"
     );
 }
 
 #[test]
 fn the_fmi3_description_parses_with_fmi_schema_and_matches_the_table() {
-    let md: fmi_schema::fmi3::Fmi3ModelDescription = fmi_schema::deserialize(fmi3::xml())
-        .expect("fmi-schema parses the FMI 3.0 model description");
+    let md: fmi_schema::fmi3::Fmi3ModelDescription =
+        fmi_schema::deserialize(xml3()).expect("fmi-schema parses the FMI 3.0 model description");
     assert_eq!(md.fmi_version, "3.0");
-    assert_eq!(md.instantiation_token, fmi3::instantiation_token());
+    assert_eq!(md.instantiation_token, instantiation_token());
     // every FMI 2.0 variable with its value reference, then the FMI 3.0-only ones
     for (vr, v) in TABLE.iter().enumerate() {
         assert!(
-            fmi3::xml().contains(&format!("name=\"{}\" valueReference=\"{vr}\"", v.name)),
+            xml3().contains(&format!("name=\"{}\" valueReference=\"{vr}\"", v.name)),
             "{}",
             v.name
         );
@@ -74,8 +74,8 @@ fn the_fmi3_description_parses_with_fmi_schema_and_matches_the_table() {
     let n_nodes = extras::n_nodes_vr();
     for (i, a) in extras::NODE_ARRAYS.iter().enumerate() {
         let vr = extras::array_vr(i);
-        assert!(fmi3::xml().contains(&format!("name=\"{}\" valueReference=\"{vr}\"", a.name)));
+        assert!(xml3().contains(&format!("name=\"{}\" valueReference=\"{vr}\"", a.name)));
     }
-    assert!(fmi3::xml().contains(&format!("<Dimension valueReference=\"{n_nodes}\"/>")));
-    assert!(fmi3::xml().contains("causality=\"structuralParameter\""));
+    assert!(xml3().contains(&format!("<Dimension valueReference=\"{n_nodes}\"/>")));
+    assert!(xml3().contains("causality=\"structuralParameter\""));
 }

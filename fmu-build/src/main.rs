@@ -1,20 +1,26 @@
 //! Builds the `SelfRegulatedVessel` cdylib in release (linked against glibc 2.17 with the
-//! tools of `scripts/setup`) and packs two reproducible `.fmu`s from the same binaries
-//! (they export both the fmi2 and the fmi3 functions): the FMI 2.0 one and the FMI 3.0
-//! one, which differ in modelDescription.xml and the binaries' folder names.
+//! tools of `scripts/setup`) and packs reproducible `.fmu`s from the same binaries (they
+//! export both the fmi2 and the fmi3 functions, and serve every model of
+//! `self_regulated_vessel::models`): for each model an FMI 2.0 one and an FMI 3.0 one,
+//! which differ in modelDescription.xml and the binaries' folder names. A model's FMU
+//! carries the library under its own modelIdentifier; the master's GUID or
+//! instantiationToken selects the model.
 //!
 //! ```text
 //! cargo run --release -p fmu-build                 # build + pack target/fmu/SelfRegulatedVessel.fmu
 //!                                                  #          and target/fmu/fmi3/SelfRegulatedVessel.fmu
+//!                                                  # (and Windkessel3.fmu beside each)
 //! cargo run --release -p fmu-build -- --check      # committed modelDescription/ equals the generated one
 //! cargo run --release -p fmu-build -- --write-xml  # refresh modelDescription/{,fmi3/}modelDescription.xml
 //! ```
 
 mod cross;
 
-use self_regulated_vessel::model_description::{fmi3, xml, MODEL_IDENTIFIER};
+use self_regulated_vessel::fmi::model::{Identity, Var};
+use self_regulated_vessel::fmi::status::Api;
+use self_regulated_vessel::models::{vessel, windkessel};
 use self_regulated_vessel::presets::{ssv, PRESETS};
-use self_regulated_vessel::variables::{fmi3 as extras, markdown_table, TABLE};
+use self_regulated_vessel::variables::markdown_table;
 
 /// Markers of the generated variables table in README.md.
 const README_BEGIN: &str = "<!-- variables:begin -->";
@@ -56,21 +62,63 @@ fn committed_xml3() -> PathBuf {
 /// x86_64-windows, x86_64-darwin, aarch64-darwin, no universal binary).
 struct Flavour {
     version: &'static str,
-    xml: fn() -> &'static str,
+    api: Api,
     out: &'static str,
 }
 
 const FMI2: Flavour = Flavour {
     version: "2.0",
-    xml,
+    api: Api::Fmi2,
     out: "",
 };
 
 const FMI3: Flavour = Flavour {
     version: "3.0",
-    xml: fmi3::xml,
+    api: Api::Fmi3,
     out: "fmi3",
 };
+
+/// A model packed into its own FMUs: identity, variables, both model descriptions and
+/// the documents that travel with it.
+struct Packed {
+    identity: &'static Identity,
+    vars: &'static [Var],
+    xml2: fn() -> &'static str,
+    xml3: fn() -> &'static str,
+    docs: &'static [&'static str],
+}
+
+impl Packed {
+    fn xml(&self, f: &Flavour) -> &'static str {
+        match f.api {
+            Api::Fmi2 => (self.xml2)(),
+            Api::Fmi3 => (self.xml3)(),
+        }
+    }
+}
+
+fn models() -> [Packed; 2] {
+    [
+        Packed {
+            identity: vessel::identity(),
+            vars: vessel::all_variables(),
+            xml2: vessel::xml,
+            xml3: vessel::xml3,
+            docs: &[
+                "README.md",
+                "docs/model-card.md",
+                "docs/model-card-active.md",
+            ],
+        },
+        Packed {
+            identity: windkessel::identity(),
+            vars: windkessel::all_variables(),
+            xml2: windkessel::xml,
+            xml3: windkessel::xml3,
+            docs: &["README.md", "docs/model-card.md"],
+        },
+    ]
+}
 
 fn fail(msg: &str) -> ! {
     eprintln!("fmu-build: {msg}");
@@ -139,76 +187,55 @@ fn build_library() -> PathBuf {
     lib
 }
 
-/// documentation/index.html: what the FMU is and its variables (from the same table;
-/// FMI 3.0 adds its own variables).
-fn documentation(version: &str) -> String {
+/// documentation/index.html: what the FMU is and its variables (from the same
+/// variables as the model description).
+fn documentation(model: &Packed, f: &Flavour) -> String {
     let mut rows = String::new();
-    let mut row = |vr: u32, name: &str, causality: &str, unit: &str, description: &str| {
-        rows.push_str(&format!(
-            "<tr><td>{name}</td><td>{vr}</td><td>{causality}</td><td>{unit}</td><td>{description}</td></tr>\n"
-        ));
-    };
-    for (vr, v) in TABLE.iter().enumerate() {
+    for v in model.vars.iter().filter(|v| v.in_api(f.api)) {
         let unit = v.unit.map_or("", |u| u.si_name());
-        row(vr as u32, v.name, v.causality(), unit, v.description);
+        rows.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{unit}</td><td>{}</td></tr>\n",
+            v.name,
+            v.vr,
+            v.causality_name(f.api),
+            v.description
+        ));
     }
-    if version == FMI3.version {
-        row(
-            extras::time_vr(),
-            extras::TIME,
-            "independent",
-            "s",
-            "Simulation time",
-        );
-        let n = extras::N_NODES_DESCRIPTION;
-        row(
-            extras::n_nodes_vr(),
-            extras::N_NODES,
-            "structuralParameter",
-            "",
-            n,
-        );
-        for (i, a) in extras::NODE_ARRAYS.iter().enumerate() {
-            let unit = a.unit.map_or("", |u| u.si_name());
-            row(extras::array_vr(i), a.name, "output", unit, a.description);
-        }
-    }
+    let (name, version) = (&model.identity.name, f.version);
     format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{MODEL_IDENTIFIER}</title></head><body>\n\
-         <h1>{MODEL_IDENTIFIER}</h1>\n<p>A self-regulated (myogenic) cerebral artery as an FMI {version} \
-         Co-Simulation FMU: active hyperelastic wall, 1D compliant blood flow, optional \
-         three-element Windkessel. Interface in SI. See README.md and the model cards.</p>\n\
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
+         <h1>{name}</h1>\n<p>{}: an FMI {version} Co-Simulation FMU. Interface in SI. See README.md and the model cards.</p>\n\
          <table border=\"1\"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n\
-         </body></html>\n"
+         </body></html>\n",
+        model.identity.description
     )
 }
 
-/// Packs the FMU of `flavour` with `binaries`: (FMI platform folder, library).
-fn pack(flavour: &Flavour, binaries: &[(&str, PathBuf)], out: &Path) -> std::io::Result<()> {
+/// Packs the FMU of `model` in `flavour` with `binaries`: (FMI platform folder, library).
+fn pack(
+    model: &Packed,
+    flavour: &Flavour,
+    binaries: &[(&str, PathBuf)],
+    out: &Path,
+) -> std::io::Result<()> {
+    let name = &model.identity.name;
     let mut files: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
-            (flavour.xml)().as_bytes().to_vec(),
+            model.xml(flavour).as_bytes().to_vec(),
         ),
         (
             "documentation/index.html".into(),
-            documentation(flavour.version).into_bytes(),
+            documentation(model, flavour).into_bytes(),
         ),
     ];
     for (platform, lib) in binaries {
         files.push((
-            format!(
-                "binaries/{platform}{MODEL_IDENTIFIER}.{}",
-                extension(platform)
-            ),
+            format!("binaries/{platform}{name}.{}", extension(platform)),
             std::fs::read(lib)?,
         ));
     }
-    for doc in [
-        "README.md",
-        "docs/model-card.md",
-        "docs/model-card-active.md",
-    ] {
+    for doc in model.docs {
         let path = workspace().join(doc);
         if path.is_file() {
             let name = Path::new(doc)
@@ -272,8 +299,8 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("--check") => {
-            check_xml(&committed_xml(), xml());
-            check_xml(&committed_xml3(), fmi3::xml());
+            check_xml(&committed_xml(), vessel::xml());
+            check_xml(&committed_xml3(), vessel::xml3());
             for p in PRESETS {
                 let path = preset_path(p.name);
                 if std::fs::read_to_string(&path).unwrap_or_default() != ssv(p) {
@@ -286,11 +313,12 @@ fn main() {
             println!("modelDescription.xml (FMI 2.0, FMI 3.0) and the presets are up to date");
         }
         Some("--write-xml") => {
-            std::fs::write(committed_xml(), xml()).unwrap_or_else(|e| fail(&e.to_string()));
+            std::fs::write(committed_xml(), vessel::xml()).unwrap_or_else(|e| fail(&e.to_string()));
             println!("wrote {}", committed_xml().display());
             std::fs::create_dir_all(committed_xml3().parent().expect("folder"))
                 .unwrap_or_else(|e| fail(&e.to_string()));
-            std::fs::write(committed_xml3(), fmi3::xml()).unwrap_or_else(|e| fail(&e.to_string()));
+            std::fs::write(committed_xml3(), vessel::xml3())
+                .unwrap_or_else(|e| fail(&e.to_string()));
             println!("wrote {}", committed_xml3().display());
             std::fs::create_dir_all(workspace().join("presets"))
                 .unwrap_or_else(|e| fail(&e.to_string()));
@@ -347,12 +375,15 @@ fn main() {
                     Err(why) => eprintln!("fmu-build: no macOS binaries in the FMUs: {why}"),
                 }
             }
-            for (flavour, binaries) in [(&FMI2, &binaries), (&FMI3, &binaries3)] {
+            for (model, (flavour, binaries)) in models()
+                .iter()
+                .flat_map(|m| [(m, (&FMI2, &binaries)), (m, (&FMI3, &binaries3))])
+            {
                 let out = target_dir()
                     .join("fmu")
                     .join(flavour.out)
-                    .join(format!("{MODEL_IDENTIFIER}.fmu"));
-                pack(flavour, binaries, &out)
+                    .join(format!("{}.fmu", model.identity.name));
+                pack(model, flavour, binaries, &out)
                     .unwrap_or_else(|e| fail(&format!("packing failed: {e}")));
                 let platforms: Vec<&str> = binaries
                     .iter()

@@ -6,7 +6,6 @@ use super::instance::{allowed, Instance};
 use super::logger::{Logger, Sink};
 use super::status::{Api, Status, DISCARD, ERROR, OK};
 use super::{c_str, guarded, null_argument, slice, slice_mut};
-use crate::model_description::guid;
 use crate::variables::Kind;
 use fmi_sys::fmi2::*;
 use std::ffi::c_char;
@@ -112,17 +111,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 "fmuType {requested} requested: this FMU supports Co-Simulation only"
             ));
         }
-        match unsafe { c_str(fmu_guid) } {
-            Some(g) if g == guid() => {}
+        let model = match unsafe { c_str(fmu_guid) }
+            .map(|g| (g, crate::models::by_token(Api::Fmi2, g)))
+        {
+            Some((_, Some(m))) => m,
             g => {
-                let given = g.map_or("a null pointer".to_string(), |g| format!("\"{g}\""));
+                let given = g.map_or("a null pointer".to_string(), |(g, _)| format!("\"{g}\""));
                 return refuse(format!(
-                    "GUID {given} does not match this binary's {} (modelDescription.xml from another build?)",
-                    guid()
+                    "GUID {given} does not match any model of this binary ({}): modelDescription.xml from another build?",
+                    crate::models::tokens(Api::Fmi2)
                 ));
             }
-        }
-        let inst = Box::new(Instance::new(log, Api::Fmi2));
+        };
+        let inst = Box::new(Instance::new(log, Api::Fmi2, model));
         inst.log.event("instantiated");
         Box::into_raw(inst) as fmi2Component
     }));
@@ -227,7 +228,7 @@ unsafe fn get_values<T>(
                 return null_argument(inst, call, "value");
             };
             let mut tmp = vec![0.0; nvr];
-            let status = inst.get(call, kind, vrs, &mut tmp);
+            let status = inst.get_scalars(call, kind, vrs, &mut tmp);
             if status == OK {
                 for (o, t) in out.iter_mut().zip(tmp) {
                     *o = put(t);

@@ -15,7 +15,6 @@ use super::instance::{Instance, Phase};
 use super::logger::{Logger, Sink};
 use super::status::{Api, Status, ERROR, OK};
 use super::{c_str, guarded, null_argument, slice, slice_mut};
-use crate::model_description::fmi3::instantiation_token;
 use crate::variables::Kind;
 use fmi_sys::fmi3::*;
 use std::ffi::c_char;
@@ -267,17 +266,19 @@ unsafe fn instantiate(
         if name.is_empty() {
             return refuse("`instanceName` is empty".into());
         }
-        match unsafe { c_str(token) } {
-            Some(t) if t == instantiation_token() => {}
+        let model = match unsafe { c_str(token) }
+            .map(|t| (t, crate::models::by_token(Api::Fmi3, t)))
+        {
+            Some((_, Some(m))) => m,
             t => {
-                let given = t.map_or("a null pointer".to_string(), |t| format!("\"{t}\""));
+                let given = t.map_or("a null pointer".to_string(), |(t, _)| format!("\"{t}\""));
                 return refuse(format!(
-                    "instantiationToken {given} does not match this binary's {} (modelDescription.xml from another build?)",
-                    instantiation_token()
+                    "instantiationToken {given} does not match any model of this binary ({}): modelDescription.xml from another build?",
+                    crate::models::tokens(Api::Fmi3)
                 ));
             }
-        }
-        let inst = Box::new(Instance::new(log, Api::Fmi3));
+        };
+        let inst = Box::new(Instance::new(log, Api::Fmi3, model));
         inst.log.event("instantiated");
         Box::into_raw(inst) as fmi3Instance
     }));
@@ -469,7 +470,7 @@ unsafe fn get_values<T>(
                 return null_argument(inst, call, "values");
             };
             let mut flat = Vec::with_capacity(n_values);
-            let status = inst.get_flat(call, kind, vrs, &mut flat);
+            let status = inst.get(call, kind, vrs, &mut flat);
             if status != OK {
                 return status;
             }
@@ -520,7 +521,7 @@ unsafe fn set_values<T: Copy>(
                 );
             }
             let vals: Vec<f64> = vals.iter().map(|v| take(*v)).collect();
-            inst.set_flat(call, kind, vrs, &vals)
+            inst.set(call, kind, vrs, &vals)
         })
     }
 }
@@ -697,7 +698,14 @@ pub unsafe extern "C" fn fmi3GetUInt64(
                     &format!("nValues = {n_values} for {nvr} scalar variables"),
                 );
             }
-            inst.get_n_nodes(call, vrs, out)
+            let mut flat = vec![0.0; nvr];
+            let status = inst.get_scalars(call, Kind::UInt64, vrs, &mut flat);
+            if status == OK {
+                for (o, v) in out.iter_mut().zip(flat) {
+                    *o = v as fmi3UInt64;
+                }
+            }
+            status
         })
     }
 }
@@ -728,7 +736,8 @@ pub unsafe extern "C" fn fmi3SetUInt64(
                     &format!("nValues = {n_values} for {nvr} scalar variables"),
                 );
             }
-            inst.set_n_nodes(call, vrs, vals)
+            let vals: Vec<f64> = vals.iter().map(|v| *v as f64).collect();
+            inst.set(call, Kind::UInt64, vrs, &vals)
         })
     }
 }

@@ -1,4 +1,5 @@
-//! The two C APIs of the FMU, thin layers over the same [`instance::Instance`]: FMI 2.0
+//! The two C APIs of the FMU, thin layers over the same [`instance::Instance`] (which
+//! serves any [`model::Model`]): FMI 2.0
 //! Co-Simulation (`fmi2Functions.h`, module `fmi2`) and FMI 3.0 Co-Simulation
 //! (`fmi3Functions.h`, module `fmi3`). One binary exports both sets of symbols; which
 //! FMU it is in is said by the modelDescription.xml beside it. What the layers share is
@@ -9,6 +10,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
 pub mod logger;
+pub mod model;
 pub mod snapshot;
 pub mod status;
 
@@ -183,8 +185,17 @@ unsafe fn serialized_size(
     if state.is_null() || size.is_null() {
         return null_argument(inst, call, "FMUstate or size");
     }
-    unsafe { *size = snapshot::serialize(&*(state as *const Snapshot), inst.api.token()).len() };
-    status::OK
+    let snap = unsafe { &*(state as *const Snapshot) };
+    match snapshot::serialize(snap, inst.model.as_ref(), inst.token()) {
+        Ok(data) => {
+            unsafe { *size = data.len() };
+            status::OK
+        }
+        Err(e) => {
+            inst.log.error(&format!("{call}: {e}"));
+            ERROR
+        }
+    }
 }
 
 unsafe fn serialize_state(
@@ -197,7 +208,14 @@ unsafe fn serialize_state(
     if state.is_null() {
         return null_argument(inst, call, "FMUstate");
     }
-    let data = snapshot::serialize(unsafe { &*(state as *const Snapshot) }, inst.api.token());
+    let snap = unsafe { &*(state as *const Snapshot) };
+    let data = match snapshot::serialize(snap, inst.model.as_ref(), inst.token()) {
+        Ok(d) => d,
+        Err(e) => {
+            inst.log.error(&format!("{call}: {e}"));
+            return ERROR;
+        }
+    };
     if size < data.len() {
         inst.log.error(&format!(
             "{call}: buffer of {size} bytes is smaller than the {} needed",
@@ -225,19 +243,13 @@ unsafe fn deserialize_state(
     let Some(data) = (unsafe { slice(bytes, size) }) else {
         return null_argument(inst, call, "serializedState");
     };
-    let snap = match snapshot::deserialize(data, inst.api.token()) {
+    let snap = match snapshot::deserialize(data, inst.model.as_ref(), inst.token()) {
         Ok(s) => s,
         Err(e) => {
             inst.log.error(&format!("{call}: {e}"));
             return ERROR;
         }
     };
-    if let Some(v) = &snap.vessel {
-        if let Err(e) = snapshot::check_state(&snap.params, v) {
-            inst.log.error(&format!("{call}: {e}"));
-            return ERROR;
-        }
-    }
     unsafe {
         if (*state).is_null() {
             *state = Box::into_raw(Box::new(snap)) as *mut c_void;

@@ -76,14 +76,7 @@ impl Api {
             (Api::Fmi3, Kind::Real) => "Float64",
             (Api::Fmi3, Kind::Integer) => "Int32",
             (_, Kind::Boolean) => "Boolean",
-        }
-    }
-
-    /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of this build's interface.
-    pub fn token(self) -> &'static str {
-        match self {
-            Api::Fmi2 => crate::model_description::guid(),
-            Api::Fmi3 => crate::model_description::fmi3::instantiation_token(),
+            (_, Kind::UInt64) => "UInt64",
         }
     }
 }

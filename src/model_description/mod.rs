@@ -1,15 +1,22 @@
-//! `modelDescription.xml` generated from the variable table (quick-xml). The GUID is a
-//! hash of the rest of the document, so any interface change changes it.
+//! `modelDescription.xml` (FMI 2.0 here, FMI 3.0 in [`fmi3`]) generated from a model's
+//! identity and variables (quick-xml). The GUID is a hash of the rest of the document,
+//! so any interface change changes it.
 
+use crate::fmi::model::{Causality, Identity, Var};
+use crate::fmi::status::Api;
 use crate::units::Unit;
-use crate::variables::{Kind, Role, Variable, TABLE};
+use crate::variables::Kind;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use std::sync::OnceLock;
 
 pub mod fmi3;
 
-pub const MODEL_IDENTIFIER: &str = "SelfRegulatedVessel";
+/// A model description and its GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+#[derive(Debug, Clone)]
+pub struct Description {
+    pub xml: String,
+    pub token: String,
+}
 /// Log categories declared and honoured by `fmi2SetDebugLogging`.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
     (
@@ -84,16 +91,22 @@ fn end(w: &mut W, name: &str) {
         .expect("write to Vec");
 }
 
-fn units_used() -> Vec<Unit> {
+/// The variables of `vars` in interface `api`.
+fn visible(vars: &[Var], api: Api) -> impl Iterator<Item = &Var> {
+    vars.iter().filter(move |v| v.in_api(api))
+}
+
+/// The units of the shared variables (both interfaces define the same).
+fn units_used(vars: &[Var]) -> Vec<Unit> {
     Unit::ALL
         .into_iter()
-        .filter(|u| TABLE.iter().any(|v| v.unit == Some(*u)))
+        .filter(|u| visible(vars, Api::Fmi2).any(|v| v.unit == Some(*u)))
         .collect()
 }
 
-fn unit_definitions(w: &mut W) {
+fn unit_definitions(w: &mut W, vars: &[Var]) {
     start(w, "UnitDefinitions", &[]);
-    write_units(w, &units_used(), "Unit", "BaseUnit", true);
+    write_units(w, &units_used(vars), "Unit", "BaseUnit", true);
     end(w, "UnitDefinitions");
 }
 
@@ -122,17 +135,17 @@ pub fn write_units(w: &mut W, units: &[Unit], unit_tag: &str, base_tag: &str, di
 }
 
 /// A variable's start value as XML text (None for outputs).
-fn start_text(v: &Variable) -> Option<String> {
-    v.start().map(|s| match v.kind {
+fn start_text(v: &Var) -> Option<String> {
+    v.start.map(|s| match v.kind {
         Kind::Real => real(s),
-        Kind::Integer => format!("{}", s as i64),
+        Kind::Integer | Kind::UInt64 => format!("{}", s as i64),
         Kind::Boolean => (if s != 0.0 { "true" } else { "false" }).to_string(),
     })
 }
 
 /// unit, displayUnit, min, max and start of a variable (the type element's attributes in
 /// FMI 2.0, the variable element's in FMI 3.0).
-fn type_attributes(v: &Variable, start: &Option<String>) -> Vec<(&'static str, String)> {
+fn type_attributes(v: &Var, start: &Option<String>) -> Vec<(&'static str, String)> {
     let mut attrs = Vec::new();
     if let Some(u) = v.unit {
         attrs.push(("unit", u.si_name().to_string()));
@@ -142,7 +155,7 @@ fn type_attributes(v: &Variable, start: &Option<String>) -> Vec<(&'static str, S
     }
     if let Some((lo, hi)) = v.si_range() {
         let (lo, hi) = match v.kind {
-            Kind::Integer => (format!("{}", lo as i64), format!("{}", hi as i64)),
+            Kind::Integer | Kind::UInt64 => (format!("{}", lo as i64), format!("{}", hi as i64)),
             _ => (bound(lo), bound(hi)),
         };
         attrs.push(("min", lo));
@@ -154,44 +167,43 @@ fn type_attributes(v: &Variable, start: &Option<String>) -> Vec<(&'static str, S
     attrs
 }
 
-fn scalar_variable(w: &mut W, vr: usize, v: &Variable) {
-    let vr = vr.to_string();
+/// name, valueReference, description, causality, variability and initial in `api`.
+fn variable_attributes(v: &Var, vr: &str, api: Api) -> Vec<(&'static str, String)> {
     let mut attrs = vec![
-        ("name", v.name),
-        ("valueReference", vr.as_str()),
-        ("description", v.description),
-        ("causality", v.causality()),
-        ("variability", v.variability()),
+        ("name", v.name.clone()),
+        ("valueReference", vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", v.causality_name(api).to_string()),
+        ("variability", v.variability().to_string()),
     ];
-    match v.role {
-        Role::Parameter { .. } => attrs.push(("initial", "exact")),
-        Role::Output { .. } => attrs.push(("initial", "calculated")),
-        Role::Input { .. } => {}
+    if let Some(i) = v.initial() {
+        attrs.push(("initial", i.to_string()));
     }
+    attrs
+}
+
+fn scalar_variable(w: &mut W, v: &Var) {
+    let vr = v.vr.to_string();
+    let attrs = variable_attributes(v, &vr, Api::Fmi2);
+    let attrs: Vec<(&str, &str)> = attrs.iter().map(|(k, x)| (*k, x.as_str())).collect();
     start(w, "ScalarVariable", &attrs);
     let typed = type_attributes(v, &start_text(v));
     let type_attrs: Vec<(&str, &str)> = typed.iter().map(|(k, x)| (*k, x.as_str())).collect();
-    let type_name = match v.kind {
-        Kind::Real => "Real",
-        Kind::Integer => "Integer",
-        Kind::Boolean => "Boolean",
-    };
-    empty(w, type_name, &type_attrs);
+    empty(w, Api::Fmi2.type_name(v.kind), &type_attrs);
     end(w, "ScalarVariable");
 }
 
-fn model_structure(w: &mut W) {
+fn model_structure(w: &mut W, vars: &[Var]) {
     // 1-based indices into ModelVariables
-    let index = |pred: fn(&Variable) -> bool| -> Vec<String> {
-        TABLE
-            .iter()
+    let index = |c: Causality| -> Vec<String> {
+        visible(vars, Api::Fmi2)
             .enumerate()
-            .filter(|(_, v)| pred(v))
+            .filter(|(_, v)| v.causality == c)
             .map(|(i, _)| (i + 1).to_string())
             .collect()
     };
-    let inputs = index(|v| matches!(v.role, Role::Input { .. })).join(" ");
-    let outputs = index(|v| matches!(v.role, Role::Output { .. }));
+    let inputs = index(Causality::Input).join(" ");
+    let outputs = index(Causality::Output);
     start(w, "ModelStructure", &[]);
     start(w, "Outputs", &[]);
     let dep_kinds = vec!["dependent"; inputs.split(' ').count()].join(" ");
@@ -216,7 +228,7 @@ fn model_structure(w: &mut W) {
 }
 
 /// LogCategories and DefaultExperiment (the same in FMI 2.0 and 3.0).
-fn log_categories_and_experiment(w: &mut W) {
+fn log_categories_and_experiment(w: &mut W, id: &Identity) {
     start(w, "LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
         empty(
@@ -230,15 +242,14 @@ fn log_categories_and_experiment(w: &mut W) {
         w,
         "DefaultExperiment",
         &[
-            ("startTime", "0"),
-            ("stopTime", "12.5"),
-            ("stepSize", "0.001"),
+            ("startTime", &id.experiment[0]),
+            ("stopTime", &id.experiment[1]),
+            ("stepSize", &id.experiment[2]),
         ],
     );
 }
 
-/// The model's description and the generation tool, in both model descriptions.
-const DESCRIPTION: &str = "Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel";
+/// The generation tool, in both model descriptions.
 const GENERATION_TOOL: &str = concat!("self-regulated-vessel ", env!("CARGO_PKG_VERSION"));
 
 /// A writer holding the XML declaration.
@@ -249,16 +260,16 @@ fn writer() -> W {
     w
 }
 
-fn document(guid: &str) -> String {
+fn document(id: &Identity, vars: &[Var], guid: &str) -> String {
     let mut w = writer();
     start(
         &mut w,
         "fmiModelDescription",
         &[
             ("fmiVersion", "2.0"),
-            ("modelName", MODEL_IDENTIFIER),
+            ("modelName", &id.name),
             ("guid", guid),
-            ("description", DESCRIPTION),
+            ("description", &id.description),
             ("generationTool", GENERATION_TOOL),
             ("variableNamingConvention", "flat"),
             ("numberOfEventIndicators", "0"),
@@ -268,7 +279,7 @@ fn document(guid: &str) -> String {
         &mut w,
         "CoSimulation",
         &[
-            ("modelIdentifier", MODEL_IDENTIFIER),
+            ("modelIdentifier", &id.name),
             ("needsExecutionTool", "false"),
             ("canHandleVariableCommunicationStepSize", "true"),
             ("canInterpolateInputs", "true"),
@@ -281,41 +292,33 @@ fn document(guid: &str) -> String {
             ("providesDirectionalDerivative", "false"),
         ],
     );
-    unit_definitions(&mut w);
-    log_categories_and_experiment(&mut w);
+    unit_definitions(&mut w, vars);
+    log_categories_and_experiment(&mut w, id);
     start(&mut w, "ModelVariables", &[]);
-    for (vr, v) in TABLE.iter().enumerate() {
-        scalar_variable(&mut w, vr, v);
+    for v in visible(vars, Api::Fmi2) {
+        scalar_variable(&mut w, v);
     }
     end(&mut w, "ModelVariables");
-    model_structure(&mut w);
+    model_structure(&mut w, vars);
     end(&mut w, "fmiModelDescription");
     let mut text = String::from_utf8(w.into_inner()).expect("UTF-8");
     text.push('\n');
     text
 }
 
-/// The GUID of this build's interface.
-pub fn guid() -> &'static str {
-    &generated().1
-}
-
-/// The complete `modelDescription.xml`.
-pub fn xml() -> &'static str {
-    &generated().0
-}
-
-fn generated() -> &'static (String, String) {
-    static DOC: OnceLock<(String, String)> = OnceLock::new();
-    DOC.get_or_init(|| {
-        let guid = guid_of(&document(GUID_PLACEHOLDER));
-        (document(&guid), guid)
-    })
+/// The FMI 2.0 model description of a model with identity `id` and variables `vars`.
+pub fn fmi2(id: &Identity, vars: &[Var]) -> Description {
+    let token = guid_of(&document(id, vars, GUID_PLACEHOLDER));
+    Description {
+        xml: document(id, vars, &token),
+        token,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::models::vessel;
 
     #[test]
     fn reals_round_trip_through_text() {
@@ -326,8 +329,12 @@ mod tests {
 
     #[test]
     fn guid_is_stable_and_content_sensitive() {
-        assert_eq!(guid(), guid_of(&document(GUID_PLACEHOLDER)));
+        let (id, vars) = (vessel::identity(), vessel::all_variables());
+        assert_eq!(
+            vessel::guid(),
+            guid_of(&document(id, vars, GUID_PLACEHOLDER))
+        );
         assert_ne!(guid_of("a"), guid_of("b"));
-        assert!(xml().contains(guid()));
+        assert!(vessel::xml().contains(vessel::guid()));
     }
 }

@@ -5,7 +5,6 @@
 //! and the per-node arrays along the vessel: pressure, flow, area, inner diameter and
 //! the seven cell-signalling states.
 
-use super::TABLE;
 use crate::params::Params;
 use crate::units::Unit;
 use crate::vessel::State;
@@ -85,14 +84,6 @@ fn signalling_at_nodes(s: &State, i: usize) -> Vec<f64> {
         .collect()
 }
 
-/// A variable of the FMI 3.0 interface beyond [`TABLE`].
-#[derive(Clone, Copy)]
-pub enum Extra {
-    Time,
-    NNodes,
-    Array(&'static NodeArray),
-}
-
 /// The first FMI 3.0-only value reference (the shared table stays below it: tested).
 pub const FIRST_VR: u32 = 1000;
 
@@ -109,66 +100,33 @@ pub fn array_vr(i: usize) -> u32 {
     FIRST_VR + 2 + i as u32
 }
 
-/// The FMI 3.0-only variable behind `vr`.
-pub fn extra(vr: u32) -> Option<Extra> {
-    let i = vr.checked_sub(FIRST_VR)? as usize;
-    match i {
-        0 => Some(Extra::Time),
-        1 => Some(Extra::NNodes),
-        _ => NODE_ARRAYS.get(i - 2).map(Extra::Array),
-    }
-}
-
 /// One past the largest FMI 3.0 value reference.
 pub fn vr_end() -> u32 {
     array_vr(NODE_ARRAYS.len())
 }
 
-/// Whether `vr` names a variable of the FMI 3.0 interface (the table's or its own).
-pub fn exists(vr: u32) -> bool {
-    super::by_vr(vr).is_some() || extra(vr).is_some()
-}
-
-/// The valid FMI 3.0 value references, for messages.
-pub fn valid_range() -> String {
-    format!("0..{} and {FIRST_VR}..{}", TABLE.len() - 1, vr_end() - 1)
-}
-
-/// The FMI 3.0 name of `vr`.
-pub fn name(vr: u32) -> Option<&'static str> {
-    match extra(vr) {
-        Some(Extra::Time) => Some(TIME),
-        Some(Extra::NNodes) => Some(N_NODES),
-        Some(Extra::Array(a)) => Some(a.name),
-        None => super::by_vr(vr).map(|v| v.name),
-    }
-}
-
-/// Structural parameters: they set the arrays' size, so FMI 3.0 lets them change only
-/// before initialisation (Instantiated, Configuration Mode).
-pub fn is_structural(name: &str) -> bool {
-    name == "n_elements" || name == N_NODES
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::variables::TABLE;
 
     #[test]
     fn value_references_follow_the_table_and_are_unique() {
+        let vars = crate::models::vessel::all_variables();
+        let name = |vr| vars.iter().find(|v| v.vr == vr).map(|v| v.name.as_str());
         assert_eq!(name(time_vr()), Some(TIME));
         assert_eq!(name(n_nodes_vr()), Some(N_NODES));
         for (i, a) in NODE_ARRAYS.iter().enumerate() {
             assert_eq!(name(array_vr(i)), Some(a.name));
             assert!(super::super::by_name(a.name).is_none());
         }
-        assert!(extra(vr_end()).is_none() && name(vr_end()).is_none());
-        assert!(extra(TABLE.len() as u32 - 1).is_none());
+        assert!(name(vr_end()).is_none());
         assert!(
             (TABLE.len() as u32) < FIRST_VR,
             "the shared table reaches FIRST_VR"
         );
-        assert!(!exists(TABLE.len() as u32) && !exists(FIRST_VR - 1) && exists(FIRST_VR));
+        assert!(name(TABLE.len() as u32).is_none() && name(FIRST_VR - 1).is_none());
+        assert!(vars.windows(2).all(|w| w[0].vr < w[1].vr), "sorted by vr");
     }
 
     #[test]

@@ -8,6 +8,8 @@ pub mod fmi3;
 
 use crate::bounds::Range;
 use crate::chemomech::{ChemoParams, MechSliding};
+use crate::fmi::model::Var;
+use crate::fmi::status::Api;
 use crate::params::{Blood, Friction, Geometry, Material, Numerics, Params, ToneMode, Windkessel};
 use crate::signalling::{Activation, SignallingParams};
 use crate::units::Unit;
@@ -20,6 +22,8 @@ pub enum Kind {
     Real,
     Integer,
     Boolean,
+    /// FMI 3.0 only (the vessel's structural parameter `n_nodes`).
+    UInt64,
 }
 
 /// How the instance reads and writes a variable.
@@ -53,20 +57,20 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// The layer's descriptor of this variable (both interfaces), where its checks and
+    /// model-description attributes live.
+    pub fn descriptor(&self) -> Var {
+        let vr = by_name(self.name).map_or(0, |(vr, _)| vr);
+        crate::models::vessel::descriptor(vr, self)
+    }
+
+    /// The FMI 2.0 causality.
     pub fn causality(&self) -> &'static str {
-        match self.role {
-            Role::Parameter { .. } => "parameter",
-            Role::Input { .. } => "input",
-            Role::Output { .. } => "output",
-        }
+        self.descriptor().causality_name(Api::Fmi2)
     }
 
     pub fn variability(&self) -> &'static str {
-        match (self.role, self.kind) {
-            (Role::Parameter { .. }, _) => "fixed",
-            (_, Kind::Real) => "continuous",
-            _ => "discrete",
-        }
+        self.descriptor().variability()
     }
 
     /// SI factor (1 for unitless, Integer and Boolean variables).
@@ -76,46 +80,12 @@ impl Variable {
 
     /// The admissible range in SI (min, max), as published in modelDescription.xml.
     pub fn si_range(&self) -> Option<(f64, f64)> {
-        self.range
-            .map(|r| (r.min * self.si_per_cgs(), r.max * self.si_per_cgs()))
+        self.descriptor().si_range()
     }
 
-    /// Check that `value` (SI, or the integer / 0-1 value) is admissible for this
-    /// variable: finite, of its type, and within its range.
+    /// Check that `value` (SI, or the integer / 0-1 value) is admissible ([`Var::admissible`]).
     pub fn admissible(&self, value: f64) -> Result<(), String> {
-        if !value.is_finite() {
-            return Err(format!("`{}` = {value} is not a finite number", self.name));
-        }
-        if self.kind != Kind::Real && value.fract() != 0.0 {
-            return Err(format!("`{}` = {value} must be an integer", self.name));
-        }
-        let range = match (self.kind, self.range) {
-            (Kind::Boolean, _) => Range::new(0.0, 1.0, "false or true"),
-            (_, Some(r)) => r,
-            (Kind::Integer, None) => Range::new(0.0, u32::MAX as f64, "an unsigned integer"),
-            (Kind::Real, None) => return Ok(()),
-        };
-        let cgs = value / self.si_per_cgs();
-        let ok = match self.role {
-            Role::Input { .. } => range.within(cgs),
-            _ => range.contains(cgs),
-        };
-        if ok {
-            return Ok(());
-        }
-        Err(format!(
-            "`{}` = {} {}",
-            self.name,
-            crate::bounds::short(value),
-            self.reason_si(&range, cgs)
-        ))
-    }
-
-    /// Why the internal value `cgs` is outside `range`, with the bounds in this
-    /// variable's SI unit.
-    pub fn reason_si(&self, range: &Range, cgs: f64) -> String {
-        let unit = self.unit.map_or("", |u| u.si_name());
-        range.reason_scaled(cgs, self.si_per_cgs(), unit)
+        self.descriptor().admissible(value)
     }
 
     /// Start value in SI, from the code's defaults (parameters, inputs); None for outputs.

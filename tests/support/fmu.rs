@@ -4,7 +4,7 @@
 
 use fmi_sys::fmi2::*;
 use self_regulated_vessel::fmi as f;
-use self_regulated_vessel::model_description::guid;
+use self_regulated_vessel::models::vessel::guid;
 use self_regulated_vessel::variables::{self, Kind, Role};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;

@@ -6,7 +6,7 @@
 use super::fmu::{real_outputs, vr, Log, Message, OK};
 use fmi_sys::fmi3::*;
 use self_regulated_vessel::fmi as f;
-use self_regulated_vessel::model_description::fmi3::instantiation_token;
+use self_regulated_vessel::models::vessel::instantiation_token;
 use std::ffi::{c_void, CStr, CString};
 
 /// The logger callback (FMI 3.0's is not variadic: captured on every platform).

@@ -77,6 +77,7 @@ impl Layer for Fmu {
                 let x = (value != 0.0) as fmi2Boolean;
                 unsafe { f::fmi2SetBoolean(self.c, &vr, 1, &x) }
             }
+            Kind::UInt64 => unreachable!("FMI 2.0 has no UInt64 variables"),
         }
     }
     fn get_reals(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
@@ -168,6 +169,10 @@ impl Layer for Fmu3 {
             Kind::Boolean => {
                 let x = value != 0.0;
                 unsafe { f::fmi3SetBoolean(self.c, &vr, 1, &x, 1) }
+            }
+            Kind::UInt64 => {
+                let n = value.max(0.0) as u64;
+                unsafe { f::fmi3SetUInt64(self.c, &vr, 1, &n, 1) }
             }
         }
     }

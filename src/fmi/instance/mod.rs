@@ -1,18 +1,17 @@
-//! One FMU instance in safe Rust: the Co-Simulation state machine (FMI 2.0's, with FMI
-//! 3.0's Configuration Mode), value dispatch through the variable table, and the model.
-//! The C layers (`fmi2`, `fmi3`) only turn C pointers into slices and strings, guard
-//! against panics and map [`Status`] to their status type. Where the two standards
-//! differ, the instance asks its [`Api`].
+//! One FMU instance in safe Rust, over any [`Model`]: the Co-Simulation state machine
+//! (FMI 2.0's, with FMI 3.0's Configuration Mode), the checks of every value reference,
+//! type, value, causality and state before a call reaches the model, and the messages
+//! that name the call. The C layers (`fmi2`, `fmi3`) only turn C pointers into slices
+//! and strings, guard against panics and map [`Status`] to their status type. Where the
+//! two standards differ, the instance asks its [`Api`].
 
-use super::logger::{Logger, Sink, DISCARD, ERROR, OK};
+use super::logger::{Logger, DISCARD, ERROR, OK};
+use super::model::{Causality, Model, ModelState, Var};
 use super::status::{Api, Status};
 use crate::bounds::short as num;
-use crate::params::{ParamError, Params};
-use crate::variables::{self, Kind, Role, Variable};
-use crate::vessel::{Inputs, Outputs, Vessel, VesselError};
+use crate::variables::Kind;
 use serde::{Deserialize, Serialize};
-
-mod fmi3_values;
+use std::rc::Rc;
 
 /// Co-Simulation states (FMI 2.0 section 4.2.4; FMI 3.0 section 4.3 calls StepComplete
 /// and StepFailed Step Mode, and adds Configuration Mode, entered only through fmi3).
@@ -64,14 +63,20 @@ pub mod allowed {
     ];
 }
 
+/// The phases in which FMI 3.0 lets structural parameters change.
+const STRUCTURAL: &[Phase] = &[Instantiated, ConfigurationMode];
+
 /// Everything an FMU state snapshot holds: the instance minus its callbacks.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Snapshot {
+    pub times: Times,
+    /// The model's part ([`Model::save`]).
+    pub model: ModelState,
+}
+
+/// The instance's own part of an FMU state: its phase and the experiment's setup.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Times {
     pub phase: Phase,
-    pub params: Params,
-    pub inputs: Inputs,
-    pub rates: Inputs,
     pub start_time: f64,
     /// fmi2SetupExperiment's stopTime, if defined.
     #[serde(default)]
@@ -79,7 +84,6 @@ pub struct Snapshot {
     /// fmi2SetupExperiment's tolerance, if defined (error-controlled steps).
     #[serde(default)]
     pub tolerance: Option<f64>,
-    pub vessel: Option<crate::vessel::State>,
 }
 
 pub struct Instance {
@@ -87,114 +91,34 @@ pub struct Instance {
     /// The C API this instance serves.
     pub api: Api,
     pub phase: Phase,
-    params: Params,
-    inputs: Inputs,
-    /// First-order input derivatives for the next step (fmi2SetRealInputDerivatives).
-    rates: Inputs,
     start_time: f64,
     /// Defined stop time: stepping past it is an error (FMI 2.0 section 2.1.6).
     stop_time: Option<f64>,
-    /// Relative tolerance of the error-controlled internal steps (None: fixed dt_max).
+    /// Relative tolerance of the error-controlled internal steps (None: fixed steps).
     tolerance: Option<f64>,
-    /// The model, built and initialised at the end of initialisation (or on demand when
-    /// outputs are read during initialisation).
-    vessel: Option<Vessel>,
-}
-
-/// Below this mean attached fraction the initial state is reported as tone-less (the
-/// physiological steady n_AMp is ≥ 0.28 over 10-140 mmHg, model-card-active §7a).
-const TONELESS_N_AMP: f64 = 1e-3;
-
-fn zero_rates() -> Inputs {
-    let mut r = Inputs::default();
-    for v in variables::TABLE {
-        if let Role::Input { set, .. } = v.role {
-            if v.kind == Kind::Real {
-                set(&mut r, 0.0);
-            }
-        }
-    }
-    r
-}
-
-fn variable(vr: u32) -> Result<&'static Variable, String> {
-    variables::by_vr(vr).ok_or_else(|| {
-        format!(
-            "value reference {vr} does not exist (valid: 0..{})",
-            variables::TABLE.len() - 1
-        )
-    })
-}
-
-/// A parameter's setter in the variable table.
-type ParamSetter = fn(&mut Params, f64);
-
-/// Interface value of a table variable as text: SI value and unit.
-fn si_text(v: &Variable, cgs: f64) -> String {
-    let si = cgs * v.si_per_cgs();
-    match (v.kind, v.unit) {
-        (Kind::Boolean, _) => (si != 0.0).to_string(),
-        (_, Some(u)) => format!("{} {}", num(si), u.si_name()),
-        (_, None) => num(si),
-    }
-}
-
-/// Every input with its value, as the master set it (SI).
-fn inputs_text(inputs: &Inputs) -> String {
-    variables::TABLE
-        .iter()
-        .filter_map(|v| match v.role {
-            Role::Input { get, .. } => Some(format!("{} = {}", v.name, si_text(v, get(inputs)))),
-            _ => None,
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// A parameter error with the value the master set (SI) when it names a table variable.
-fn param_error_text(e: &ParamError) -> String {
-    let table = |name: &str| match variables::by_name(name) {
-        Some((_, v)) if matches!(v.role, Role::Parameter { .. }) => Some(v),
-        _ => None,
-    };
-    match e {
-        ParamError::OutOfRange {
-            name,
-            value,
-            reason,
-        } => match table(name) {
-            Some(v) => format!(
-                "parameter `{name}` = {} is invalid: {reason}",
-                si_text(v, *value)
-            ),
-            None => e.to_string(),
-        },
-        ParamError::Range { name, value, range } => match table(name) {
-            Some(v) => format!(
-                "parameter `{name}` = {} is invalid: {}",
-                si_text(v, *value),
-                v.reason_si(range, *value)
-            ),
-            None => e.to_string(),
-        },
-        _ => e.to_string(),
-    }
+    pub model: Box<dyn Model>,
+    /// The model's variables, in value-reference order.
+    vars: Rc<[Var]>,
 }
 
 impl Instance {
-    pub fn new(log: Logger, api: Api) -> Instance {
+    pub fn new(log: Logger, api: Api, model: Box<dyn Model>) -> Instance {
+        let vars = model.variables();
         Instance {
             log,
             api,
             phase: Instantiated,
-            params: Params::default(),
-            inputs: Inputs::default(),
-            rates: zero_rates(),
             start_time: 0.0,
             stop_time: None,
             tolerance: None,
-            vessel: None,
+            model,
+            vars,
         }
+    }
+
+    /// The GUID or instantiationToken of the model's description in this API.
+    pub fn token(&self) -> &str {
+        self.model.token(self.api)
     }
 
     /// Refuse a call outside its states, with a logged reason.
@@ -270,49 +194,19 @@ impl Instance {
         OK
     }
 
-    /// Build the vessel and solve the steady state for the current parameters and inputs.
-    fn solve_initial_state(&mut self) -> Result<(), String> {
-        let mut v = Vessel::new(self.params).map_err(|e| match e {
-            VesselError::Param(p) => param_error_text(&p),
-            e => e.to_string(),
-        })?;
-        v.initialize(&self.inputs).map_err(|e| {
-            format!(
-                "steady-state initialisation failed: {e} (inputs: {})",
-                inputs_text(&self.inputs)
-            )
-        })?;
-        let mut state = v.state().clone();
-        state.time = self.start_time;
-        v.set_state(state);
-        self.vessel = Some(v);
-        Ok(())
-    }
-
     pub fn exit_initialization(&mut self) -> Status {
         let call = self.api.call("ExitInitializationMode");
         if let Err(s) = self.check(&call, allowed::EXIT_INIT) {
             return s;
         }
-        if self.vessel.is_none() {
-            if let Err(e) = self.solve_initial_state() {
+        if !self.model.built() {
+            if let Err(e) = self.model.build(self.start_time) {
                 self.phase = Error;
                 return self.fail(&call, &e);
             }
         }
         self.phase = StepComplete;
-        let n_amp = self.vessel.as_ref().map_or(0.0, |v| v.outputs().n_amp);
-        if self.params.active && n_amp < TONELESS_N_AMP {
-            // information, not an error: below ~8.5 mmHg the wall's calcium is under the
-            // threshold of χ5 and the steady state is the tone-less one (issue 18)
-            self.log.event(&format!(
-                "initialised: steady state for the initial inputs, without tone (n_AMp = {}: the wall's calcium is below the threshold of LC20 phosphorylation at this pressure)",
-                num(n_amp)
-            ));
-        } else {
-            self.log
-                .event("initialised: steady state for the initial inputs");
-        }
+        self.log.event(&self.model.initialised_note());
         OK
     }
 
@@ -326,33 +220,74 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Status {
-        let log = std::mem::replace(&mut self.log, Logger::new(Sink::None, "", false));
-        *self = Instance::new(log, self.api);
+        self.model.reset();
+        self.phase = Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.tolerance = None;
         self.log
             .event("reset to the instantiated state with default values");
         OK
     }
 
-    /// The model, solving the initial steady state on demand in initialisation mode.
-    fn built_vessel(&mut self, call: &str) -> Result<&Vessel, Status> {
-        if self.vessel.is_none() {
-            if let Err(e) = self.solve_initial_state() {
-                return Err(self.fail(call, &e));
-            }
+    /// fmi3EnterConfigurationMode (from Instantiated: the structural parameters are
+    /// fixed, so there is no Reconfiguration Mode).
+    pub fn enter_configuration(&mut self) -> Status {
+        let call = self.api.call("EnterConfigurationMode");
+        if let Err(s) = self.check(&call, allowed::ENTER_CONFIGURATION) {
+            return s;
         }
-        Ok(self.vessel.as_ref().expect("vessel built"))
+        self.phase = ConfigurationMode;
+        self.log.event("entered configuration mode");
+        OK
     }
 
-    /// Outputs, solving the initial steady state on demand in initialisation mode.
-    fn outputs(&mut self, call: &str) -> Result<Outputs, Status> {
-        self.built_vessel(call).map(Vessel::outputs)
+    pub fn exit_configuration(&mut self) -> Status {
+        let call = self.api.call("ExitConfigurationMode");
+        if let Err(s) = self.check(&call, allowed::EXIT_CONFIGURATION) {
+            return s;
+        }
+        self.phase = Instantiated;
+        self.log.event("left configuration mode");
+        OK
+    }
+
+    /// The variable behind `vr` in this API.
+    fn variable(&self, vr: u32) -> Option<&Var> {
+        let i = self.vars.binary_search_by_key(&vr, |v| v.vr).ok()?;
+        Some(&self.vars[i]).filter(|v| v.in_api(self.api))
+    }
+
+    /// The valid value references of this API, for messages ("0..79 and 1000..1012").
+    fn valid_range(&self) -> String {
+        let mut runs: Vec<(u32, u32)> = Vec::new();
+        for v in self.vars.iter().filter(|v| v.in_api(self.api)) {
+            match runs.last_mut() {
+                Some((_, hi)) if *hi + 1 == v.vr => *hi = v.vr,
+                _ => runs.push((v.vr, v.vr)),
+            }
+        }
+        runs.iter()
+            .map(|(lo, hi)| format!("{lo}..{hi}"))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    }
+
+    fn unknown_vr(&self, call: &str, vr: u32) -> Status {
+        self.fail(
+            call,
+            &format!(
+                "value reference {vr} does not exist (valid: {})",
+                self.valid_range()
+            ),
+        )
     }
 
     /// The variable behind `vr`, if it exists and is of `kind` (else a logged error).
-    fn typed_variable(&self, call: &str, vr: u32, kind: Kind) -> Result<&'static Variable, Status> {
-        match variable(vr) {
-            Ok(v) if v.kind == kind => Ok(v),
-            Ok(v) => Err(self.fail(
+    fn typed_variable(&self, call: &str, vr: u32, kind: Kind) -> Result<Var, Status> {
+        match self.variable(vr) {
+            Some(v) if v.kind == kind => Ok(v.clone()),
+            Some(v) => Err(self.fail(
                 call,
                 &format!(
                     "`{}` (vr {vr}) is {}, not {}",
@@ -361,140 +296,141 @@ impl Instance {
                     self.api.type_name(kind)
                 ),
             )),
-            Err(e) => Err(self.fail(call, &e)),
+            None => Err(self.unknown_vr(call, vr)),
         }
     }
 
-    /// Read variables of `kind` as f64 (SI for Reals, 0/1 for Booleans).
-    pub fn get(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> Status {
+    /// Read variables of `kind` (SI for Reals, 0/1 for Booleans), appended to `out` in
+    /// order, an array contributing one value per element. Outputs read in
+    /// initialisation mode build the initial state first.
+    pub fn get(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut Vec<f64>) -> Status {
         if let Err(s) = self.check(call, allowed::GET) {
             return s;
         }
-        let mut outputs = None;
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = match self.typed_variable(call, *vr, kind) {
-                Ok(v) => v,
+        let vars = self.vars.clone();
+        let mut picked: Vec<&Var> = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let i = match self.typed_variable(call, vr, kind) {
+                Ok(v) => vars.binary_search_by_key(&v.vr, |x| x.vr).expect("found"),
                 Err(s) => return s,
             };
-            let cgs = match v.role {
-                Role::Parameter { get, .. } => get(&self.params),
-                Role::Input { get, .. } => get(&self.inputs),
-                Role::Output { get } => {
-                    if outputs.is_none() {
-                        match self.outputs(call) {
-                            Ok(o) => outputs = Some(o),
-                            Err(s) => return s,
-                        }
-                    }
-                    get(outputs.as_ref().expect("outputs computed"))
+            picked.push(&vars[i]);
+        }
+        if !self.model.built() && picked.iter().any(|v| v.causality == Causality::Output) {
+            if let Err(e) = self.model.build(self.start_time) {
+                return self.fail(call, &e);
+            }
+        }
+        // the model's values in runs between reads of time (the independent variable)
+        let mut run = 0;
+        for i in 0..=picked.len() {
+            let time = picked
+                .get(i)
+                .filter(|v| v.causality == Causality::Independent);
+            if i < picked.len() && time.is_none() {
+                continue;
+            }
+            let from = out.len();
+            self.model.get(&picked[run..i], out);
+            let mut at = from;
+            for v in &picked[run..i] {
+                let n = self.model.len(v);
+                let si = v.si_per_cgs();
+                if si != 1.0 {
+                    out[at..at + n].iter_mut().for_each(|x| *x *= si);
                 }
-            };
-            *slot = cgs * v.si_per_cgs();
+                at += n;
+            }
+            if time.is_some() {
+                out.push(self.last_successful_time());
+            }
+            run = i + 1;
         }
         OK
     }
 
-    /// Write variables of `kind` (SI for Reals, 0/1 for Booleans). All or nothing: on
-    /// any invalid value nothing changes.
+    /// Read scalars of `kind` into `out` (one value per value reference).
+    pub fn get_scalars(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> Status {
+        let mut values = Vec::with_capacity(vrs.len());
+        let s = self.get(call, kind, vrs, &mut values);
+        if s == OK {
+            if values.len() != out.len() {
+                return self.fail(
+                    call,
+                    &format!(
+                        "{} values for {} value references (an array in a scalar getter)",
+                        values.len(),
+                        out.len()
+                    ),
+                );
+            }
+            out.copy_from_slice(&values);
+        }
+        s
+    }
+
+    /// Write variables of `kind` (SI for Reals, 0/1 for Booleans), one value per value
+    /// reference. All or nothing: on any invalid value nothing changes.
     pub fn set(&mut self, call: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
         }
-        let (mut params, mut inputs) = (self.params, self.inputs);
-        let mut params_changed = false;
-        // parameters set by this call: (variable, setter, internal value)
-        let mut changed: Vec<(&Variable, ParamSetter, f64)> = Vec::new();
-        for (vr, &value) in vrs.iter().zip(values) {
-            let v = match self.typed_variable(call, *vr, kind) {
-                Ok(v) => v,
+        let vars = self.vars.clone();
+        let mut writes: Vec<(&Var, f64)> = Vec::with_capacity(vrs.len());
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = match self.typed_variable(call, vr, kind) {
+                Ok(v) => &vars[vars.binary_search_by_key(&v.vr, |x| x.vr).expect("found")],
                 Err(s) => return s,
             };
-            if let Err(e) = v.admissible(value) {
-                return self.fail(call, &format!("{e}; nothing was changed"));
-            }
-            let cgs = value / v.si_per_cgs();
-            match v.role {
-                Role::Parameter { set, .. } => {
-                    if !matches!(
-                        self.phase,
-                        Instantiated | ConfigurationMode | InitializationMode
-                    ) {
-                        return self.fail(
-                            call,
-                            &format!(
-                                "parameter `{}` is fixed: it can only be set before {}",
-                                v.name,
-                                self.api.call("ExitInitializationMode")
-                            ),
-                        );
-                    }
-                    set(&mut params, cgs);
-                    changed.push((v, set, cgs));
-                    params_changed = true;
+            match v.causality {
+                Causality::Independent => {
+                    return self.fail(
+                        call,
+                        &format!("`{}` is the independent variable and cannot be set", v.name),
+                    )
                 }
-                Role::Input { set, .. } => set(&mut inputs, cgs),
-                Role::Output { .. } => {
+                Causality::Output => {
                     return self.fail(
                         call,
                         &format!("`{}` is an output and cannot be set", v.name),
                     )
                 }
+                _ => {}
             }
-        }
-        if params_changed {
-            if let Err(e) = params.validate() {
-                // name the values of this call that are invalid on their own (or all of
-                // them when only their combination is)
-                let alone: Vec<_> = changed
-                    .iter()
-                    .filter(|(_, set, cgs)| {
-                        let mut p = self.params;
-                        set(&mut p, *cgs);
-                        p.validate().is_err()
-                    })
-                    .collect();
-                let culprits = if alone.is_empty() {
-                    changed.iter().collect()
-                } else {
-                    alone
-                };
-                let named: Vec<String> = culprits
-                    .iter()
-                    .map(|(v, _, cgs)| format!("`{}` = {}", v.name, si_text(v, *cgs)))
-                    .collect();
+            let structural = v.causality == Causality::StructuralParameter;
+            if structural && self.api == Api::Fmi3 && !STRUCTURAL.contains(&self.phase) {
                 return self.fail(
                     call,
                     &format!(
-                        "rejected (nothing was changed): {}: {}",
-                        named.join(", "),
-                        param_error_text(&e)
+                        "`{}` is a structural parameter: it can only be set in the Instantiated state or Configuration Mode (state is {:?})",
+                        v.name, self.phase
                     ),
                 );
             }
+            if let Err(e) = v.admissible(value) {
+                return self.fail(call, &format!("{e}; nothing was changed"));
+            }
+            if v.is_parameter()
+                && !matches!(
+                    self.phase,
+                    Instantiated | ConfigurationMode | InitializationMode
+                )
+            {
+                return self.fail(
+                    call,
+                    &format!(
+                        "parameter `{}` is fixed: it can only be set before {}",
+                        v.name,
+                        self.api.call("ExitInitializationMode")
+                    ),
+                );
+            }
+            writes.push((v, value / v.si_per_cgs()));
         }
-        if let Err(e) = inputs.validate() {
-            let why = match e {
-                VesselError::Input {
-                    name,
-                    value,
-                    reason,
-                } => format!("input `{name}` = {} Pa is invalid: {reason}", num(value)),
-                e => e.to_string(),
-            };
-            return self.fail(call, &format!("rejected (nothing was changed): {why}"));
+        match self.model.set(&writes, self.phase == StepComplete) {
+            Ok(()) => OK,
+            Err(e) => self.fail(call, &e),
         }
-        if self.phase != StepComplete && (params_changed || inputs != self.inputs) {
-            // the initial steady state must be solved again for the new values
-            self.vessel = None;
-        }
-        self.params = params;
-        self.inputs = inputs;
-        OK
-    }
-
-    /// fmi2GetString / fmi2SetString: this FMU has no String variables.
-    pub fn strings(&self, call: &str, vrs: &[u32]) -> Status {
-        self.absent_type(call, "String", vrs)
     }
 
     /// Getters and setters of a value type the FMU has no variables of (String; in FMI
@@ -511,16 +447,8 @@ impl Instance {
         }
         match vrs.first() {
             None => OK,
-            Some(vr) => match (self.api, variables::fmi3::extra(*vr), variable(*vr)) {
-                (Api::Fmi3, Some(e), _) => self.fail(
-                    call,
-                    &format!(
-                        "`{}` (vr {vr}) is {}, not {type_name}",
-                        fmi3_values::name(e),
-                        fmi3_values::type_name(e)
-                    ),
-                ),
-                (_, _, Ok(v)) => self.fail(
+            Some(&vr) => match self.variable(vr) {
+                Some(v) => self.fail(
                     call,
                     &format!(
                         "`{}` (vr {vr}) is {}, not {type_name}",
@@ -528,9 +456,14 @@ impl Instance {
                         self.api.type_name(v.kind)
                     ),
                 ),
-                (_, _, Err(e)) => self.fail(call, &e),
+                None => self.unknown_vr(call, vr),
             },
         }
+    }
+
+    /// fmi2GetString / fmi2SetString: no model has String variables.
+    pub fn strings(&self, call: &str, vrs: &[u32]) -> Status {
+        self.absent_type(call, "String", vrs)
     }
 
     /// fmi2SetRealInputDerivatives: first-order derivatives of Real inputs, applied
@@ -540,15 +473,16 @@ impl Instance {
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
         }
-        let mut rates = self.rates;
-        for ((vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let v = match variable(*vr) {
-                Ok(v) => v,
-                Err(e) => return self.fail(call, &e),
+        let vars = self.vars.clone();
+        let mut writes: Vec<(&Var, f64)> = Vec::with_capacity(vrs.len());
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            let Some(v) = self.variable(vr).map(|v| v.vr) else {
+                return self.unknown_vr(call, vr);
             };
-            let Role::Input { set, .. } = v.role else {
+            let v = &vars[vars.binary_search_by_key(&v, |x| x.vr).expect("found")];
+            if v.causality != Causality::Input {
                 return self.fail(call, &format!("`{}` (vr {vr}) is not an input", v.name));
-            };
+            }
             if v.kind != Kind::Real {
                 return self.fail(call, &format!("`{}` is not a Real input", v.name));
             }
@@ -567,9 +501,9 @@ impl Instance {
                     &format!("derivative of `{}` = {} is not finite", v.name, num(value)),
                 );
             }
-            set(&mut rates, value / v.si_per_cgs());
+            writes.push((v, value / v.si_per_cgs()));
         }
-        self.rates = rates;
+        self.model.set_rates(&writes);
         OK
     }
 
@@ -578,10 +512,9 @@ impl Instance {
         if let Err(s) = self.check(call, allowed::DO_STEP) {
             return s;
         }
-        let Some(vessel) = self.vessel.as_mut() else {
+        let Some(now) = self.model.time() else {
             return self.fail(call, "no model state (initialisation did not complete)");
         };
-        let now = vessel.time();
         if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(h.abs()).max(1.0) {
             return self.fail(
                 call,
@@ -598,9 +531,6 @@ impl Instance {
                 &format!("communicationStepSize {} must be finite and > 0", num(h)),
             );
         }
-        // the numbers as text only where a message is written (formatting them costs
-        // more than a small vessel's step)
-        let (ts, hs, nows) = (|| num(t), || num(h), || num(now));
         if let Some(stop) = self.stop_time {
             let end = now + h;
             if end > stop + 1e-9 * stop.abs().max(h).max(1.0) {
@@ -608,8 +538,8 @@ impl Instance {
                     call,
                     &format!(
                         "the step from t = {} s by {} s ends at {} s, past the stopTime {} s set by {}",
-                        ts(),
-                        hs(),
+                        num(t),
+                        num(h),
                         num(end),
                         num(stop),
                         self.api.setup_call()
@@ -617,60 +547,20 @@ impl Instance {
                 );
             }
         }
-        // fixed steps: refuse at once a step that needs more than MAX_SUBSTEPS of them
-        // (error-controlled steps choose their own, within the same cap)
-        let too_many = match self.tolerance {
-            None => vessel.substeps(h).err(),
-            Some(_) => None,
-        };
-        if let Some(e) = too_many {
-            self.phase = StepFailed;
-            self.log.discard(&format!(
-                "{call}: step from t = {} s by {} s discarded, state kept at t = {} s: {e}: retry with a smaller communicationStepSize",
-                ts(),
-                hs(),
-                nows()
-            ));
-            return DISCARD;
-        }
-        let stepped = match self.tolerance {
-            None => vessel.step(h, &self.inputs, &self.rates),
-            Some(tol) => vessel
-                .step_adaptive(h, &self.inputs, &self.rates, tol)
-                .map(|st| {
-                    self.log.step_statistics(|| {
-                        format!(
-                            "{call}: t = {} s by {} s in {} internal steps ({} rejected), last dt = {} s",
-                            ts(),
-                            hs(),
-                            st.accepted,
-                            st.rejected,
-                            num(st.last_dt)
-                        )
-                    })
-                }),
-        };
-        match stepped {
+        // the numbers become text only where a message is written (formatting them
+        // costs more than a small vessel's step)
+        match self.model.step(h, self.tolerance, &self.log, call) {
             Ok(()) => {
-                self.inputs = self.inputs.advanced(&self.rates, h);
-                self.rates = zero_rates();
                 self.phase = StepComplete;
                 OK
             }
-            Err(e) => {
+            Err(why) => {
                 self.phase = StepFailed;
-                let end = self.inputs.advanced(&self.rates, h);
-                let ramp = if end == self.inputs {
-                    String::new()
-                } else {
-                    format!("; at the step end: {}", inputs_text(&end))
-                };
                 self.log.discard(&format!(
-                    "{call}: step from t = {} s by {} s discarded, state kept at t = {} s: {e} (inputs: {}{ramp})",
-                    ts(),
-                    hs(),
-                    nows(),
-                    inputs_text(&self.inputs)
+                    "{call}: step from t = {} s by {} s discarded, state kept at t = {} s: {why}",
+                    num(t),
+                    num(h),
+                    num(now)
                 ));
                 DISCARD
             }
@@ -678,46 +568,33 @@ impl Instance {
     }
 
     pub fn last_successful_time(&self) -> f64 {
-        self.vessel.as_ref().map_or(self.start_time, Vessel::time)
+        self.model.time().unwrap_or(self.start_time)
     }
 
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
-            phase: self.phase,
-            params: self.params,
-            inputs: self.inputs,
-            rates: self.rates,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            tolerance: self.tolerance,
-            vessel: self.vessel.as_ref().map(|v| v.state().clone()),
+            times: Times {
+                phase: self.phase,
+                start_time: self.start_time,
+                stop_time: self.stop_time,
+                tolerance: self.tolerance,
+            },
+            model: self.model.save(),
         }
     }
 
     /// Restore a snapshot (taken from this FMU, possibly deserialized).
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
-        s.params.validate().map_err(|e| e.to_string())?;
-        let vessel = match &s.vessel {
-            None => None,
-            Some(state) => {
-                let mut v = Vessel::new(s.params).map_err(|e| e.to_string())?;
-                super::snapshot::check_state(&s.params, state)?;
-                v.set_state(state.clone());
-                Some(v)
-            }
-        };
-        self.phase = match s.phase {
+        self.model.restore(s.model.as_ref())?;
+        let t = s.times;
+        self.phase = match t.phase {
             // a restored failed step can be continued from its (unchanged) state
             StepFailed => StepComplete,
             p => p,
         };
-        self.params = s.params;
-        self.inputs = s.inputs;
-        self.rates = s.rates;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.tolerance = s.tolerance;
-        self.vessel = vessel;
+        self.start_time = t.start_time;
+        self.stop_time = t.stop_time;
+        self.tolerance = t.tolerance;
         Ok(())
     }
 }
