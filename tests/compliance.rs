@@ -8,7 +8,9 @@
 mod support;
 
 use fmi::fmi2::instance::{CoSimulation, Common};
+use self_regulated_vessel::fmi::status::Api;
 use std::collections::{BTreeMap, HashSet};
+use std::path::Path;
 use support::xml_tree::{
     assert_caught, boolean, check_default_experiment, check_log_categories, check_units,
     combination_allowed, initial_allowed, is_c_identifier, is_date_time, packed, parse, Element,
@@ -77,11 +79,10 @@ fn check(md: &Element, files: &HashSet<String>) {
     assert_eq!(md.attr("fmiVersion"), Some("2.0"));
     assert!(md.attr("modelName").is_some_and(|n| !n.is_empty()));
     let guid = md.attr("guid").expect("guid");
-    assert_eq!(
-        guid,
-        self_regulated_vessel::models::vessel::guid(),
-        "the XML GUID is the binary's (stale FMU? run `cargo run --release -p fmu-build`)"
+    let model = self_regulated_vessel::models::by_token(Api::Fmi2, guid).expect(
+        "the XML GUID is one of the binary's (stale FMU? run `cargo run --release -p fmu-build`)",
     );
+    assert_eq!(md.attr("modelName"), Some(model.identity().name.as_str()));
     assert!(matches!(
         md.attr("variableNamingConvention").unwrap_or("flat"),
         "flat" | "structured"
@@ -399,8 +400,10 @@ fn check(md: &Element, files: &HashSet<String>) {
 
 #[test]
 fn model_description_passes_the_compliance_checks() {
-    let (xml, files) = packed(&support::fmu_path());
-    check(&parse(&xml), &files);
+    for fmu in [support::fmu_path(), support::windkessel_path()] {
+        let (xml, files) = packed(&fmu);
+        check(&parse(&xml), &files);
+    }
 }
 
 fn scalar_variables(md: &mut Element) -> &mut Vec<Element> {
@@ -535,7 +538,13 @@ fn the_checks_catch_known_violations() {
 
 #[test]
 fn the_checkers_simulation_runs_from_instantiate_to_terminate() {
-    let (xml, _) = packed(&support::fmu_path());
+    // the vessel, and the second model behind the same layer
+    checkers_run(&support::fmu_path());
+    checkers_run(&support::windkessel_path());
+}
+
+fn checkers_run(fmu: &Path) {
+    let (xml, _) = packed(fmu);
     let md = parse(&xml);
     let vars = variables(&md);
     let of = |kind: &str| -> Vec<u32> {
@@ -550,8 +559,7 @@ fn the_checkers_simulation_runs_from_instantiate_to_terminate() {
     let (start, stop) = (num("startTime", 0.0), num("stopTime", 1.0));
     let h = num("stepSize", (stop - start) / 500.0);
 
-    let import: fmi::fmi2::import::Fmi2Import =
-        fmi::import::from_path(support::fmu_path()).expect("the FMU loads");
+    let import: fmi::fmi2::import::Fmi2Import = fmi::import::from_path(fmu).expect("the FMU loads");
     let mut inst = import
         .instantiate_cs("compliance", false, false)
         .expect("instantiated with the XML's GUID");

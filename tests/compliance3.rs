@@ -10,6 +10,7 @@ mod support;
 
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
+use self_regulated_vessel::fmi::status::Api;
 use std::collections::{HashMap, HashSet};
 use support::xml_tree::{
     assert_caught, boolean, check_default_experiment, check_log_categories, check_units,
@@ -42,11 +43,10 @@ fn check(md: &Element, files: &HashSet<String>) {
     let version = md.attr("fmiVersion").expect("fmiVersion");
     assert!(version.starts_with("3."), "fmiVersion {version}");
     assert!(md.attr("modelName").is_some_and(|n| !n.is_empty()));
-    assert_eq!(
-        md.attr("instantiationToken"),
-        Some(self_regulated_vessel::models::vessel::instantiation_token()),
-        "the XML's instantiationToken is the binary's (stale FMU?)"
-    );
+    let token = md.attr("instantiationToken").expect("instantiationToken");
+    let model = self_regulated_vessel::models::by_token(Api::Fmi3, token)
+        .expect("the XML's instantiationToken is one of the binary's (stale FMU?)");
+    assert_eq!(md.attr("modelName"), Some(model.identity().name.as_str()));
     assert!(matches!(
         md.attr("variableNamingConvention").unwrap_or("flat"),
         "flat" | "structured"
@@ -311,8 +311,10 @@ fn check(md: &Element, files: &HashSet<String>) {
 
 #[test]
 fn model_description_passes_the_fmi3_checks() {
-    let (xml, files) = packed(&support::fmu3_path());
-    check(&parse(&xml), &files);
+    for fmu in [support::fmu3_path(), support::windkessel3_path()] {
+        let (xml, files) = packed(&fmu);
+        check(&parse(&xml), &files);
+    }
 }
 
 fn variable<'a>(md: &'a mut Element, name: &str) -> &'a mut Element {
@@ -423,9 +425,15 @@ fn the_fmi3_checks_catch_known_violations() {
 
 #[test]
 fn the_checkers_run_reads_every_variable_at_every_step() {
-    let (xml, _) = packed(&support::fmu3_path());
+    // the vessel, and the second model behind the same layer
+    checkers_run(&support::fmu3_path());
+    checkers_run(&support::windkessel3_path());
+}
+
+fn checkers_run(fmu: &std::path::Path) {
+    let (xml, _) = packed(fmu);
     let md = parse(&xml);
-    let import: Fmi3Import = fmi::import::from_path(support::fmu3_path()).expect("loads");
+    let import: Fmi3Import = fmi::import::from_path(fmu).expect("loads");
     let mut inst = import
         .instantiate_cs("checker", false, false, false, false, &[])
         .expect("instance");
@@ -449,7 +457,8 @@ fn the_checkers_run_reads_every_variable_at_every_step() {
         .iter()
         .filter(|v| v.child("Dimension").is_some())
         .count();
-    let n_values = floats.len() - arrays + arrays * n[0] as usize;
+    // one dimension (the vessel's n_nodes) or none (the Windkessel)
+    let n_values = floats.len() - arrays + arrays * n.first().copied().unwrap_or(0) as usize;
     // the first 0.1 s of the default experiment at its step size (all 12.5 s are run by
     // python/test_fmi3.py through fmpy)
     let steps = (0.1 / h).round() as usize;

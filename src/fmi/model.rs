@@ -51,6 +51,24 @@ pub struct Var {
 }
 
 impl Var {
+    /// The independent variable `time` (FMI 3.0 only, where every model has one; the
+    /// instance answers for it).
+    pub fn time(vr: u32, key: usize) -> Var {
+        Var {
+            vr,
+            name: "time".into(),
+            kind: Kind::Real,
+            unit: Some(Unit::Time),
+            description: "Simulation time".into(),
+            causality: Causality::Independent,
+            range: None,
+            start: None,
+            dimension: None,
+            fmi3_only: true,
+            key,
+        }
+    }
+
     /// Whether the interface `api` has this variable.
     pub fn in_api(&self, api: Api) -> bool {
         api == Api::Fmi3 || !self.fmi3_only

@@ -9,7 +9,6 @@ use crate::fmi::model::{Causality, Identity, Model, ModelState, StateFields, Var
 use crate::fmi::status::Api;
 use crate::model_description::{self, Description};
 use crate::params::{Params, ToneMode};
-use crate::units::Unit;
 use crate::variables::fmi3::{self as extras, NODE_ARRAYS};
 use crate::variables::{self, Kind, Role, Variable, TABLE};
 use crate::vessel::{Inputs, State, Vessel, VesselError};
@@ -86,15 +85,7 @@ fn build_variables() -> Vec<Var> {
         fmi3_only: true,
         key,
     };
-    vars.push(fmi3(
-        extras::time_vr(),
-        extras::TIME,
-        Kind::Real,
-        Some(Unit::Time),
-        "Simulation time",
-        Causality::Independent,
-        n,
-    ));
+    vars.push(Var::time(extras::time_vr(), n));
     let (_, elements) = variables::by_name(STRUCTURAL).expect("n_elements in the table");
     let r = elements.range.expect("n_elements has a range");
     vars.push(Var {

@@ -217,6 +217,7 @@ pub fn all_variables() -> &'static [Var] {
                     key: i,
                 }
             })
+            .chain([Var::time(ROLES.len() as u32, ROLES.len())])
             .collect()
     })
 }
@@ -248,6 +249,11 @@ pub fn xml() -> &'static str {
 /// The FMI 3.0 `modelDescription.xml`.
 pub fn xml3() -> &'static str {
     &descriptions().1.xml
+}
+
+/// The GUID of the FMI 2.0 interface.
+pub fn guid() -> &'static str {
+    &descriptions().0.token
 }
 
 /// The Windkessel behind the FMI layer.
@@ -312,7 +318,7 @@ impl Model for WindkesselModel {
 
     fn token(&self, api: Api) -> &str {
         match api {
-            Api::Fmi2 => &descriptions().0.token,
+            Api::Fmi2 => guid(),
             Api::Fmi3 => &descriptions().1.token,
         }
     }
@@ -470,8 +476,8 @@ impl Model for WindkesselModel {
                 .flat_map(|x| [x.time, x.hist.x_now, x.hist.x_prev]),
         )
         .all(f64::is_finite);
-        let ranged = all_variables().iter().all(|v| match ROLES[v.key].role {
-            Role::Parameter(get, _) => v.range.is_none_or(|r| r.contains(get(&s.params))),
+        let ranged = ROLES.iter().all(|row| match row.role {
+            Role::Parameter(get, _) => row.range.is_none_or(|r| r.contains(get(&s.params))),
             _ => true,
         });
         if !finite

@@ -129,6 +129,11 @@ impl Fmu {
     }
 
     pub fn try_new(name: &str, logging_on: bool) -> Option<Fmu> {
+        Self::try_of_model(name, logging_on, guid())
+    }
+
+    /// An instance of the model whose FMI 2.0 GUID is `token`.
+    pub fn try_of_model(name: &str, logging_on: bool, token: &str) -> Option<Fmu> {
         let log = Box::<Log>::default();
         let functions = Box::new(fmi2CallbackFunctions {
             logger: logger_callback(),
@@ -138,7 +143,7 @@ impl Fmu {
             componentEnvironment: &*log as *const Log as *mut c_void,
         });
         let cname = CString::new(name).unwrap();
-        let g = CString::new(guid()).unwrap();
+        let g = CString::new(token).unwrap();
         let c = unsafe {
             f::fmi2Instantiate(
                 cname.as_ptr(),

@@ -13,7 +13,20 @@ use std::path::PathBuf;
 /// The packed FMU; built by `cargo run --release -p fmu-build` (the README's test
 /// command does it first).
 pub fn fmu_path() -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/SelfRegulatedVessel.fmu");
+    packed_fmu("target/fmu/SelfRegulatedVessel.fmu")
+}
+
+/// The second model's FMUs (FMI 2.0, FMI 3.0), packed beside the vessel's.
+pub fn windkessel_path() -> PathBuf {
+    packed_fmu("target/fmu/Windkessel3.fmu")
+}
+
+pub fn windkessel3_path() -> PathBuf {
+    packed_fmu("target/fmu/fmi3/Windkessel3.fmu")
+}
+
+fn packed_fmu(relative: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(relative);
     assert!(
         p.is_file(),
         "{} is missing: run `cargo run --release -p fmu-build` first (scripts/test does)",
@@ -24,14 +37,7 @@ pub fn fmu_path() -> PathBuf {
 
 /// The packed FMI 3.0 FMU, built beside the FMI 2.0 one.
 pub fn fmu3_path() -> PathBuf {
-    let p =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/fmi3/SelfRegulatedVessel.fmu");
-    assert!(
-        p.is_file(),
-        "{} is missing: run `cargo run --release -p fmu-build` first (scripts/test does)",
-        p.display()
-    );
-    p
+    packed_fmu("target/fmu/fmi3/SelfRegulatedVessel.fmu")
 }
 
 /// Value reference of a variable, from the crate's own table.
