@@ -23,18 +23,20 @@
 use crate::bounds::Range;
 use crate::chemomech::{self, ActiveInputs, SlidingState};
 use crate::fluid::{Bdf, ElementFlow, NodalTerms, NodeHist, NodeLin, Segment};
-use crate::params::{ParamError, Params, ToneMode, Windkessel};
+use crate::params::{ParamError, Params, ToneMode};
 use crate::signalling::{self, Interventions};
 use crate::tridiag;
 use crate::units::MMHG;
 use crate::wall::{Passive, Wall, WallError, WallState};
 use crate::windkessel::WkHistory;
+use terminal::{Rows, Terminal};
 
 mod adaptive;
 mod outputs;
 mod port;
 mod state;
 mod steady;
+pub mod terminal;
 mod transient;
 
 pub use adaptive::{StepStats, MIN_DT};
@@ -132,8 +134,9 @@ struct Pass {
 #[derive(Debug, Clone)]
 pub struct Vessel {
     params: Params,
-    /// The Windkessel as one of the n_parallel vessels sees it ([`Windkessel::per_vessel`]).
-    wk: Windkessel,
+    /// What closes the outlet: its given pressure, or the Windkessel as one of the
+    /// n_parallel vessels sees it.
+    outlet: Terminal,
     wall: Wall,
     seg: Segment,
     state: State,
@@ -212,7 +215,7 @@ impl Vessel {
         };
         Ok(Vessel {
             params,
-            wk: params.windkessel.per_vessel(params.n_parallel),
+            outlet: Terminal::outlet(&params.windkessel, params.n_parallel),
             wall,
             seg,
             backup: state.clone(),
@@ -296,9 +299,8 @@ impl Vessel {
             q,
         } = pass;
         self.seg.element_flows(bdf, lin, hist, nodal, flows);
-        let wk = self.wk;
-        let with_wk = wk.enabled;
-        let nu = if with_wk { n + 1 } else { n - 1 };
+        let outlet = self.outlet;
+        let nu = outlet.unknowns(n);
         for v in [&mut *sub, &mut *diag, &mut *sup, &mut *rhs] {
             v.clear();
             v.resize(nu, 0.0);
@@ -314,29 +316,18 @@ impl Vessel {
             } else {
                 sub[i] = l.a21;
             }
-            if j + 1 == n && !with_wk {
-                rhs[i] += r.a12 * bc.p_out;
-            } else {
-                sup[i] = -r.a12;
+            match outlet.pressure(bc).filter(|_| j + 1 == n) {
+                Some(p_out) => rhs[i] += r.a12 * p_out,
+                None => sup[i] = -r.a12,
             }
         }
-        if with_wk {
-            // outlet node: Q2 of the last element = flow through Z_art (eq 2.71)
-            let l = &flows[n - 1];
-            let i = n - 1;
-            diag[i] = l.a22 - 1.0 / wk.z_art;
-            sup[i] = 1.0 / wk.z_art;
-            rhs[i] = -l.g2;
-            if n == 1 {
-                rhs[i] -= l.a21 * bc.p_in;
-            } else {
-                sub[i] = l.a21;
-            }
-            let row = wk.z_row(bdf, &self.state.wk, bc.p_venous, bc.p_ext);
-            sub[n] = row.c_out;
-            diag[n] = row.c_z;
-            rhs[n] = row.rhs;
-        }
+        let rows = Rows {
+            sub,
+            diag,
+            sup,
+            rhs,
+        };
+        outlet.write_rows(&flows[n - 1], n, bdf, &self.state.wk, bc, rows);
         if nu > 0 {
             tridiag::solve(sub, diag, sup, rhs).ok_or(VesselError::Singular {
                 dt: 1.0 / bdf.inv_dt,
@@ -345,13 +336,8 @@ impl Vessel {
         p.clear();
         p.push(bc.p_in);
         p.extend_from_slice(&rhs[..n - 1]);
-        let p_z = if with_wk {
-            p.push(rhs[n - 1]);
-            rhs[n]
-        } else {
-            p.push(bc.p_out);
-            bc.p_out
-        };
+        let (p_outlet, p_z) = outlet.solved(rhs, n, bc);
+        p.push(p_outlet);
         q.clear();
         q.resize(n + 1, 0.0);
         q[0] = flows[0].q1(p[0], p[1]);

@@ -49,7 +49,6 @@ impl Vessel {
         let st = &self.state;
         let n = self.seg.n_elements;
         let length = self.params.geometry.length;
-        let wk = self.wk;
         let inv_a2: Vec<f64> = st.a.iter().map(|a| self.seg.friction_coeff(*a)).collect();
         let d_in: Vec<f64> = st.r_inner.iter().map(|r| 2.0 * r).collect();
         let d_out: Vec<f64> = st.r_outer.iter().map(|r| 2.0 * r).collect();
@@ -78,12 +77,7 @@ impl Vessel {
         Outputs {
             q_in: st.q[0] * bed,
             q_out: st.q[n] * bed,
-            q_venous: bed
-                * if wk.enabled {
-                    wk.q_venous(st.p_z, st.inputs.p_venous)
-                } else {
-                    st.q[n]
-                },
+            q_venous: bed * self.outlet.q_venous(st.q[n], st.p_z, st.inputs.p_venous),
             a_in: st.a[0],
             a_out: st.a[n],
             a_mean: mean(&st.a),
@@ -93,7 +87,7 @@ impl Vessel {
             resistance: mean(&inv_a2) * length / bed,
             volume: mean(&st.a) * length * bed,
             p_outlet,
-            p_wk: if wk.enabled { st.p_z } else { p_outlet },
+            p_wk: self.outlet.p_behind(p_outlet, st.p_z),
             xi,
             f_actin: 1.0 - xi[signalling::GACTIN],
             n_amp: avg(&|j| act[j].n_amp),

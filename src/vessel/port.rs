@@ -45,7 +45,7 @@ impl Vessel {
     /// (their external and venous pressures; the end pressures are the response's
     /// variables). A vessel with its Windkessel has one port and is refused.
     pub fn port_response(&self, dt: f64, bc: &Inputs) -> Result<PortResponse, VesselError> {
-        if self.params.windkessel.enabled {
+        if !self.outlet.given() {
             return Err(VesselError::Ports(
                 "the vessel ends in its Windkessel: its outlet is not a port",
             ));

@@ -180,8 +180,7 @@ impl Vessel {
     /// are held until the state is stationary (at most 120 s of model time and
     /// [`MAX_CONTINUATION_SUBSTEPS`] internal steps in all).
     fn steady_by_continuation(&mut self, target: &Inputs) -> Result<(), VesselError> {
-        let wk = self.params.windkessel.enabled;
-        let p_rest = if wk { target.p_venous } else { target.p_out };
+        let p_rest = self.outlet.rest_pressure(target);
         let rest = Inputs {
             p_in: p_rest,
             p_out: p_rest,
@@ -265,13 +264,7 @@ impl Vessel {
             .solve_wall(0, inputs.p_in - inputs.p_ext, st.r_inner[0])?
             .area();
         let r_v = 8.0 * PI * self.params.blood.mu * self.params.geometry.length / (a0 * a0);
-        let wk = self.wk;
-        let (p_end, p_z) = if wk.enabled {
-            let q = (inputs.p_in - inputs.p_venous) / (r_v + wk.z_art + wk.r_vb);
-            (inputs.p_in - r_v * q, inputs.p_venous + wk.r_vb * q)
-        } else {
-            (inputs.p_out, inputs.p_out)
-        };
+        let (p_end, p_z) = self.outlet.first_guess(inputs, r_v);
         let mut p: Vec<f64> = (0..=n)
             .map(|j| inputs.p_in + (p_end - inputs.p_in) * j as f64 / n as f64)
             .collect();

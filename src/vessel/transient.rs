@@ -145,12 +145,11 @@ impl Vessel {
             ToneMode::Inlet => net.step(&mut xi[0], bc.p_in - bc.p_ext, decays, iv),
             ToneMode::Nodewise => {
                 let n = self.seg.n_elements;
-                let wk = self.params.windkessel.enabled;
                 for (j, x) in xi.iter_mut().enumerate() {
                     let drive = if j == 0 {
                         bc.p_in - bc.p_ext
-                    } else if j == n && !wk {
-                        bc.p_out - bc.p_ext
+                    } else if j == n {
+                        self.outlet.drive(bc, st.p[j], st.p_ext)
                     } else {
                         st.p[j] - st.p_ext
                     };
