@@ -5,7 +5,7 @@
 use super::instance::{allowed, Instance};
 use super::logger::{Logger, Sink};
 use super::status::{Api, Status, DISCARD, ERROR, OK};
-use super::{c_str, guarded, null_argument, slice, slice_mut};
+use super::{c_str, guarded, null_argument, resources, slice, slice_mut};
 use crate::variables::Kind;
 use fmi_sys::fmi2::*;
 use std::ffi::c_char;
@@ -71,7 +71,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _fmu_resource_location: fmi2String,
+    fmu_resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -111,17 +111,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 "fmuType {requested} requested: this FMU supports Co-Simulation only"
             ));
         }
-        let model = match unsafe { c_str(fmu_guid) }
-            .map(|g| (g, crate::models::by_token(Api::Fmi2, g)))
-        {
-            Some((_, Some(m))) => m,
-            g => {
-                let given = g.map_or("a null pointer".to_string(), |(g, _)| format!("\"{g}\""));
-                return refuse(format!(
-                    "GUID {given} does not match any model of this binary ({}): modelDescription.xml from another build?",
-                    crate::models::tokens(Api::Fmi2)
-                ));
-            }
+        let resources = unsafe { c_str(fmu_resource_location) }.and_then(resources::from_uri);
+        let model = match super::choose_model(Api::Fmi2, unsafe { c_str(fmu_guid) }, resources) {
+            Ok(m) => m,
+            Err(why) => return refuse(why),
         };
         let inst = Box::new(Instance::new(log, Api::Fmi2, model));
         inst.log.event("instantiated");

@@ -14,7 +14,7 @@
 use super::instance::{Instance, Phase};
 use super::logger::{Logger, Sink};
 use super::status::{Api, Status, ERROR, OK};
-use super::{c_str, guarded, null_argument, slice, slice_mut};
+use super::{c_str, guarded, null_argument, resources, slice, slice_mut};
 use crate::variables::Kind;
 use fmi_sys::fmi3::*;
 use std::ffi::c_char;
@@ -236,10 +236,12 @@ const CO_SIMULATION_ONLY: &str =
 
 /// The instance for a Co-Simulation request, or the logged reason why not (`refusal`:
 /// a reason known from the request alone).
+#[allow(clippy::too_many_arguments)]
 unsafe fn instantiate(
     call: &str,
     instance_name: fmi3String,
     token: fmi3String,
+    resource_path: fmi3String,
     logging_on: bool,
     env: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
@@ -266,17 +268,10 @@ unsafe fn instantiate(
         if name.is_empty() {
             return refuse("`instanceName` is empty".into());
         }
-        let model = match unsafe { c_str(token) }
-            .map(|t| (t, crate::models::by_token(Api::Fmi3, t)))
-        {
-            Some((_, Some(m))) => m,
-            t => {
-                let given = t.map_or("a null pointer".to_string(), |(t, _)| format!("\"{t}\""));
-                return refuse(format!(
-                    "instantiationToken {given} does not match any model of this binary ({}): modelDescription.xml from another build?",
-                    crate::models::tokens(Api::Fmi3)
-                ));
-            }
+        let resources = unsafe { c_str(resource_path) }.and_then(resources::from_path);
+        let model = match super::choose_model(Api::Fmi3, unsafe { c_str(token) }, resources) {
+            Ok(m) => m,
+            Err(why) => return refuse(why),
         };
         let inst = Box::new(Instance::new(log, Api::Fmi3, model));
         inst.log.event("instantiated");
@@ -294,7 +289,7 @@ unsafe fn instantiate(
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instance_name: fmi3String,
     instantiation_token: fmi3String,
-    _resource_path: fmi3String,
+    resource_path: fmi3String,
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     event_mode_used: fmi3Boolean,
@@ -310,6 +305,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             "fmi3InstantiateCoSimulation",
             instance_name,
             instantiation_token,
+            resource_path,
             logging_on,
             instance_environment,
             log_message,
@@ -326,7 +322,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_name: fmi3String,
     instantiation_token: fmi3String,
-    _resource_path: fmi3String,
+    resource_path: fmi3String,
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     instance_environment: fmi3InstanceEnvironment,
@@ -337,6 +333,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
             "fmi3InstantiateModelExchange",
             instance_name,
             instantiation_token,
+            resource_path,
             logging_on,
             instance_environment,
             log_message,
@@ -351,7 +348,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     instance_name: fmi3String,
     instantiation_token: fmi3String,
-    _resource_path: fmi3String,
+    resource_path: fmi3String,
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     instance_environment: fmi3InstanceEnvironment,
@@ -365,6 +362,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
             "fmi3InstantiateScheduledExecution",
             instance_name,
             instantiation_token,
+            resource_path,
             logging_on,
             instance_environment,
             log_message,

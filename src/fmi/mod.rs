@@ -11,6 +11,7 @@ pub mod fmi3;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod resources;
 pub mod snapshot;
 pub mod status;
 
@@ -18,7 +19,7 @@ pub use fmi2::*;
 pub use fmi3::*;
 
 use instance::{Instance, Phase, Snapshot};
-use status::{Status, ERROR, FATAL};
+use status::{Api, Status, ERROR, FATAL};
 use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -79,6 +80,30 @@ unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     } else {
         // SAFETY: FMI strings are NUL-terminated.
         unsafe { CStr::from_ptr(p) }.to_str().ok()
+    }
+}
+
+/// The model a master asks for by the GUID or instantiationToken `token` of its model
+/// description, built from the FMU's `resources` folder; else why not.
+fn choose_model(
+    api: Api,
+    token: Option<&str>,
+    resources: Option<std::path::PathBuf>,
+) -> Result<Box<dyn model::Model>, String> {
+    let what = match api {
+        Api::Fmi2 => "GUID",
+        Api::Fmi3 => "instantiationToken",
+    };
+    let Some(token) = token else {
+        return Err(format!("{what} is a null pointer"));
+    };
+    match crate::models::instantiate(api, token, resources.as_deref()) {
+        Some(Ok(m)) => Ok(m),
+        Some(Err(why)) => Err(format!("the model cannot be built from its resources: {why}")),
+        None => Err(format!(
+            "{what} \"{token}\" does not match any model of this binary ({}): modelDescription.xml from another build?",
+            crate::models::tokens(api)
+        )),
     }
 }
 

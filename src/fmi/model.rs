@@ -1,4 +1,4 @@
-//! The model interface under the FMI layer (docs/model-card.md §6a). The layer (the state
+//! The model interface under the FMI layer (docs/model-card.md §6c). The layer (the state
 //! machine, the checks of every argument, the FMU state, the logger, both C APIs and
 //! both model descriptions) is written once over [`Model`]; a model says who it is,
 //! which variables it has, and how it reads, writes, initialises, steps and saves itself.

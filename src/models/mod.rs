@@ -1,32 +1,83 @@
 //! The models one binary serves through the FMI layer ([`crate::fmi::model::Model`]).
 //! A master names the model by the GUID (FMI 2.0) or instantiationToken (FMI 3.0) of
 //! the model description it read: each model's description has its own, so the one
-//! binary packs into one FMU per model (docs/model-card.md §6a).
+//! binary packs into one FMU per model (docs/model-card.md §6c). A model is built from
+//! the FMU's `resources/` folder when it needs one (the vessel and the Windkessel take
+//! everything from their variables and need none).
 
 pub mod vessel;
 pub mod windkessel;
 
 use crate::fmi::model::Model;
 use crate::fmi::status::Api;
+use std::path::Path;
 
-/// A fresh instance of every model.
-fn all() -> [Box<dyn Model>; 2] {
-    [
-        Box::new(vessel::VesselModel::default()),
-        Box::new(windkessel::WindkesselModel::default()),
-    ]
+/// A model built from the FMU's resources folder (or why it cannot be).
+type Build = fn(Option<&Path>) -> Result<Box<dyn Model>, String>;
+
+/// A model of the registry: its name, its token in each interface, its constructor.
+struct Entry {
+    name: &'static str,
+    token: fn(Api) -> &'static str,
+    build: Build,
 }
+
+const MODELS: &[Entry] = &[
+    Entry {
+        name: "SelfRegulatedVessel",
+        token: vessel::token,
+        build: |_| Ok(Box::new(vessel::VesselModel::default())),
+    },
+    Entry {
+        name: "Windkessel3",
+        token: windkessel::token,
+        build: |_| Ok(Box::new(windkessel::WindkesselModel::default())),
+    },
+];
 
 /// Every model's name and token in `api`, for the refusal of an unknown one.
 pub fn tokens(api: Api) -> String {
-    all()
+    MODELS
         .iter()
-        .map(|m| format!("{} {}", m.identity().name, m.token(api)))
+        .map(|m| format!("{} {}", m.name, (m.token)(api)))
         .collect::<Vec<_>>()
         .join(", ")
 }
 
-/// The model whose description in `api` has `token`.
+/// The model whose description in `api` has `token`, built from the FMU's resources
+/// folder `resources` (None if the master gave none or not a local folder). None if no
+/// model has the token; the constructor's error if the resources do not fit.
+pub fn instantiate(
+    api: Api,
+    token: &str,
+    resources: Option<&Path>,
+) -> Option<Result<Box<dyn Model>, String>> {
+    MODELS
+        .iter()
+        .find(|m| (m.token)(api) == token)
+        .map(|m| (m.build)(resources))
+}
+
+/// The model whose description in `api` has `token`, without resources.
 pub fn by_token(api: Api, token: &str) -> Option<Box<dyn Model>> {
-    all().into_iter().find(|m| m.token(api) == token)
+    instantiate(api, token, None)?.ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_model_is_found_by_its_own_tokens_and_names_itself() {
+        for api in [Api::Fmi2, Api::Fmi3] {
+            for m in MODELS {
+                let built = by_token(api, (m.token)(api)).expect("found");
+                assert_eq!(built.identity().name, m.name);
+                assert_eq!(built.token(api), (m.token)(api));
+            }
+            assert!(by_token(api, "{not-a-model}").is_none());
+        }
+        assert_ne!(vessel::token(Api::Fmi2), windkessel::token(Api::Fmi2));
+        assert_ne!(vessel::token(Api::Fmi2), vessel::token(Api::Fmi3));
+    }
 }

@@ -163,6 +163,14 @@ pub fn instantiation_token() -> &'static str {
     &descriptions().1.token
 }
 
+/// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+pub fn token(api: Api) -> &'static str {
+    match api {
+        Api::Fmi2 => guid(),
+        Api::Fmi3 => instantiation_token(),
+    }
+}
+
 /// Zero first-order derivatives of every Real input.
 fn zero_rates() -> Inputs {
     let mut r = Inputs::default();
@@ -301,10 +309,7 @@ impl Model for VesselModel {
     }
 
     fn token(&self, api: Api) -> &str {
-        match api {
-            Api::Fmi2 => guid(),
-            Api::Fmi3 => instantiation_token(),
-        }
+        token(api)
     }
 
     fn len(&self, v: &Var) -> usize {

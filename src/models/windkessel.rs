@@ -1,7 +1,7 @@
 //! A three-element Windkessel alone (thesis eqs 2.71-2.73: Z_art from the inlet to node
 //! Z, R_VB from Z to the venous pressure, C at Z), the second [`Model`] of the FMI layer:
 //! a lumped terminal for circulation models, and the proof that the layer serves more
-//! than the vessel (docs/model-card.md §6a). It reuses the vessel's Windkessel row
+//! than the vessel (docs/model-card.md §6c). It reuses the vessel's Windkessel row
 //! ([`crate::windkessel`]) with the same variable-step BDF2 ([`Bdf`]).
 
 use crate::bounds::{short as num, Range};
@@ -256,6 +256,14 @@ pub fn guid() -> &'static str {
     &descriptions().0.token
 }
 
+/// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+pub fn token(api: Api) -> &'static str {
+    match api {
+        Api::Fmi2 => guid(),
+        Api::Fmi3 => &descriptions().1.token,
+    }
+}
+
 /// The Windkessel behind the FMI layer.
 pub struct WindkesselModel {
     vars: Rc<[Var]>,
@@ -317,10 +325,7 @@ impl Model for WindkesselModel {
     }
 
     fn token(&self, api: Api) -> &str {
-        match api {
-            Api::Fmi2 => guid(),
-            Api::Fmi3 => &descriptions().1.token,
-        }
+        token(api)
     }
 
     fn len(&self, _: &Var) -> usize {
@@ -389,7 +394,7 @@ impl Model for WindkesselModel {
     }
 
     /// Equal internal steps of at most dt_max, the inputs ramped by their rates. The
-    /// tolerance changes nothing: the steps are BDF2 at dt_max (model card §6a).
+    /// tolerance changes nothing: the steps are BDF2 at dt_max (model card §6c).
     fn step(&mut self, h: f64, _: Option<f64>, _: &Logger, _: &str) -> Result<(), String> {
         let n = (h / self.params.dt_max).ceil().max(1.0);
         if n > MAX_SUBSTEPS {

@@ -1,4 +1,4 @@
-//! What closes the vessel's outlet, as an object (docs/model-card.md §6b): a given
+//! What closes the vessel's outlet, as an object (docs/model-card.md §6d): a given
 //! pressure (a port: p_out, or in a network the pressure of the node the segment meets),
 //! or a three-element Windkessel (ch. 2.3, eqs 2.71-2.73). The single vessel is one
 //! segment between its inlet port (the given p_in) and this terminal. Each terminal
