@@ -82,7 +82,10 @@ fn check(md: &Element, files: &HashSet<String>) {
     let model = self_regulated_vessel::models::by_token(Api::Fmi2, guid).expect(
         "the XML GUID is one of the binary's (stale FMU? run `cargo run --release -p fmu-build`)",
     );
-    assert_eq!(md.attr("modelName"), Some(model.identity().name.as_str()));
+    assert_eq!(
+        md.attr("modelName"),
+        Some(model.interface().identity.name.as_str())
+    );
     assert!(matches!(
         md.attr("variableNamingConvention").unwrap_or("flat"),
         "flat" | "structured"

@@ -46,7 +46,10 @@ fn check(md: &Element, files: &HashSet<String>) {
     let token = md.attr("instantiationToken").expect("instantiationToken");
     let model = self_regulated_vessel::models::by_token(Api::Fmi3, token)
         .expect("the XML's instantiationToken is one of the binary's (stale FMU?)");
-    assert_eq!(md.attr("modelName"), Some(model.identity().name.as_str()));
+    assert_eq!(
+        md.attr("modelName"),
+        Some(model.interface().identity.name.as_str())
+    );
     assert!(matches!(
         md.attr("variableNamingConvention").unwrap_or("flat"),
         "flat" | "structured"

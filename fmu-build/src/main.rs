@@ -16,7 +16,7 @@
 
 mod cross;
 
-use self_regulated_vessel::fmi::model::{Identity, Var};
+use self_regulated_vessel::fmi::model::Interface;
 use self_regulated_vessel::fmi::status::Api;
 use self_regulated_vessel::models::{vessel, windkessel};
 use self_regulated_vessel::presets::{ssv, PRESETS};
@@ -81,29 +81,20 @@ const FMI3: Flavour = Flavour {
 /// A model packed into its own FMUs: identity, variables, both model descriptions and
 /// the documents that travel with it.
 struct Packed {
-    identity: &'static Identity,
-    vars: &'static [Var],
-    xml2: fn() -> &'static str,
-    xml3: fn() -> &'static str,
+    interface: &'static Interface,
     docs: &'static [&'static str],
 }
 
 impl Packed {
     fn xml(&self, f: &Flavour) -> &'static str {
-        match f.api {
-            Api::Fmi2 => (self.xml2)(),
-            Api::Fmi3 => (self.xml3)(),
-        }
+        &self.interface.description(f.api).xml
     }
 }
 
 fn models() -> [Packed; 2] {
     [
         Packed {
-            identity: vessel::identity(),
-            vars: vessel::all_variables(),
-            xml2: vessel::xml,
-            xml3: vessel::xml3,
+            interface: vessel::interface(),
             docs: &[
                 "README.md",
                 "docs/model-card.md",
@@ -111,10 +102,7 @@ fn models() -> [Packed; 2] {
             ],
         },
         Packed {
-            identity: windkessel::identity(),
-            vars: windkessel::all_variables(),
-            xml2: windkessel::xml,
-            xml3: windkessel::xml3,
+            interface: windkessel::interface(),
             docs: &["README.md", "docs/model-card.md"],
         },
     ]
@@ -191,7 +179,7 @@ fn build_library() -> PathBuf {
 /// variables as the model description).
 fn documentation(model: &Packed, f: &Flavour) -> String {
     let mut rows = String::new();
-    for v in model.vars.iter().filter(|v| v.in_api(f.api)) {
+    for v in model.interface.vars.iter().filter(|v| v.in_api(f.api)) {
         let unit = v.unit.map_or("", |u| u.si_name());
         rows.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{unit}</td><td>{}</td></tr>\n",
@@ -201,13 +189,13 @@ fn documentation(model: &Packed, f: &Flavour) -> String {
             v.description
         ));
     }
-    let (name, version) = (&model.identity.name, f.version);
+    let (name, version) = (&model.interface.identity.name, f.version);
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
          <h1>{name}</h1>\n<p>{}: an FMI {version} Co-Simulation FMU. Interface in SI. See README.md and the model cards.</p>\n\
          <table border=\"1\"><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n\
          </body></html>\n",
-        model.identity.description
+        model.interface.identity.description
     )
 }
 
@@ -218,7 +206,7 @@ fn pack(
     binaries: &[(&str, PathBuf)],
     out: &Path,
 ) -> std::io::Result<()> {
-    let name = &model.identity.name;
+    let name = &model.interface.identity.name;
     let mut files: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
@@ -382,7 +370,7 @@ fn main() {
                 let out = target_dir()
                     .join("fmu")
                     .join(flavour.out)
-                    .join(format!("{}.fmu", model.identity.name));
+                    .join(format!("{}.fmu", model.interface.identity.name));
                 pack(model, flavour, binaries, &out)
                     .unwrap_or_else(|e| fail(&format!("packing failed: {e}")));
                 let platforms: Vec<&str> = binaries

@@ -11,6 +11,7 @@ use crate::bounds::{short, Range};
 use crate::units::Unit;
 use crate::variables::Kind;
 use std::any::Any;
+use std::sync::Arc;
 
 /// What a variable is to the master (FMI 3.0 section 2.4.7.4; FMI 2.0 has no
 /// structural parameter and no independent variable in its list, and calls the former
@@ -182,6 +183,38 @@ pub struct Identity {
     pub experiment: [String; 3],
 }
 
+/// A model description and its GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+#[derive(Debug, Clone)]
+pub struct Description {
+    pub xml: String,
+    pub token: String,
+}
+
+/// Everything a model publishes: its identity, its variables (in value-reference
+/// order), and the two model descriptions made from them
+/// ([`crate::model_description::interface`]).
+#[derive(Debug, Clone)]
+pub struct Interface {
+    pub identity: Identity,
+    pub vars: Vec<Var>,
+    pub fmi2: Description,
+    pub fmi3: Description,
+}
+
+impl Interface {
+    pub fn description(&self, api: Api) -> &Description {
+        match api {
+            Api::Fmi2 => &self.fmi2,
+            Api::Fmi3 => &self.fmi3,
+        }
+    }
+
+    /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
+    pub fn token(&self, api: Api) -> &str {
+        &self.description(api).token
+    }
+}
+
 /// A model's part of an FMU state (the instance adds its own: phase, times, tolerance).
 pub type ModelState = Box<dyn Any>;
 
@@ -194,13 +227,8 @@ pub type StateFields = serde_json::Map<String, serde_json::Value>;
 /// causalities and states before a call reaches the model, and writes the messages
 /// that name the call.
 pub trait Model {
-    fn identity(&self) -> &Identity;
-
-    /// Every variable of both interfaces, in value-reference order.
-    fn variables(&self) -> std::rc::Rc<[Var]>;
-
-    /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0) of the model's description.
-    fn token(&self, api: Api) -> &str;
+    /// Identity, variables of both interfaces, model descriptions and their tokens.
+    fn interface(&self) -> Arc<Interface>;
 
     /// The number of values of `v` (its length when it is an array, else 1).
     fn len(&self, v: &Var) -> usize;

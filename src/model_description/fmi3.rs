@@ -159,7 +159,7 @@ mod tests {
 
     #[test]
     fn token_is_content_sensitive_and_differs_from_the_guid() {
-        let (id, vars) = (vessel::identity(), vessel::all_variables());
+        let (id, vars) = (&vessel::interface().identity, vessel::all_variables());
         assert_eq!(
             vessel::instantiation_token(),
             guid_of(&document(id, vars, GUID_PLACEHOLDER))

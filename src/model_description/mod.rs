@@ -2,7 +2,7 @@
 //! identity and variables (quick-xml). The GUID is a hash of the rest of the document,
 //! so any interface change changes it.
 
-use crate::fmi::model::{Causality, Identity, Var};
+use crate::fmi::model::{Causality, Description, Identity, Interface, Var};
 use crate::fmi::status::Api;
 use crate::units::Unit;
 use crate::variables::Kind;
@@ -11,11 +11,15 @@ use quick_xml::Writer;
 
 pub mod fmi3;
 
-/// A model description and its GUID (FMI 2.0) or instantiationToken (FMI 3.0).
-#[derive(Debug, Clone)]
-pub struct Description {
-    pub xml: String,
-    pub token: String,
+/// The interface of a model with identity `identity` and variables `vars`: both model
+/// descriptions generated from them.
+pub fn interface(identity: Identity, vars: Vec<Var>) -> Interface {
+    Interface {
+        fmi2: fmi2(&identity, &vars),
+        fmi3: fmi3::fmi3(&identity, &vars),
+        identity,
+        vars,
+    }
 }
 /// Log categories declared and honoured by `fmi2SetDebugLogging`.
 pub const LOG_CATEGORIES: [(&str, &str); 7] = [
@@ -329,7 +333,7 @@ mod tests {
 
     #[test]
     fn guid_is_stable_and_content_sensitive() {
-        let (id, vars) = (vessel::identity(), vessel::all_variables());
+        let (id, vars) = (&vessel::interface().identity, vessel::all_variables());
         assert_eq!(
             vessel::guid(),
             guid_of(&document(id, vars, GUID_PLACEHOLDER))

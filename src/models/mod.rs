@@ -72,8 +72,8 @@ mod tests {
         for api in [Api::Fmi2, Api::Fmi3] {
             for m in MODELS {
                 let built = by_token(api, (m.token)(api)).expect("found");
-                assert_eq!(built.identity().name, m.name);
-                assert_eq!(built.token(api), (m.token)(api));
+                assert_eq!(built.interface().identity.name, m.name);
+                assert_eq!(built.interface().token(api), (m.token)(api));
             }
             assert!(by_token(api, "{not-a-model}").is_none());
         }

@@ -5,16 +5,16 @@
 
 use crate::bounds::{short as num, ParamError, Range};
 use crate::fmi::logger::Logger;
-use crate::fmi::model::{Causality, Identity, Model, ModelState, StateFields, Var};
+use crate::fmi::model::{Causality, Identity, Interface, Model, ModelState, StateFields, Var};
 use crate::fmi::status::Api;
-use crate::model_description::{self, Description};
+use crate::model_description;
 use crate::params::{Params, ToneMode};
 use crate::variables::fmi3::{self as extras, NODE_ARRAYS};
 use crate::variables::{self, Kind, Role, Variable, TABLE};
 use crate::vessel::{Inputs, State, Vessel, VesselError};
 use serde::{Deserialize, Serialize};
 use std::any::Any;
-use std::rc::Rc;
+use std::sync::Arc;
 use std::sync::OnceLock;
 
 /// Below this mean attached fraction the initial state is reported as tone-less (the
@@ -118,57 +118,47 @@ fn build_variables() -> Vec<Var> {
     vars
 }
 
+/// The vessel's identity, variables and model descriptions.
+pub fn interface() -> &'static Arc<Interface> {
+    static IT: OnceLock<Arc<Interface>> = OnceLock::new();
+    IT.get_or_init(|| {
+        let identity = Identity {
+            name: "SelfRegulatedVessel".into(),
+            description: "Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel".into(),
+            experiment: ["0".into(), "12.5".into(), "0.001".into()],
+        };
+        Arc::new(model_description::interface(identity, build_variables()))
+    })
+}
+
 /// Every variable of both interfaces.
 pub fn all_variables() -> &'static [Var] {
-    static VARS: OnceLock<Vec<Var>> = OnceLock::new();
-    VARS.get_or_init(build_variables)
-}
-
-pub fn identity() -> &'static Identity {
-    static ID: OnceLock<Identity> = OnceLock::new();
-    ID.get_or_init(|| Identity {
-        name: "SelfRegulatedVessel".into(),
-        description: "Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel".into(),
-        experiment: ["0".into(), "12.5".into(), "0.001".into()],
-    })
-}
-
-fn descriptions() -> &'static (Description, Description) {
-    static DOCS: OnceLock<(Description, Description)> = OnceLock::new();
-    DOCS.get_or_init(|| {
-        (
-            model_description::fmi2(identity(), all_variables()),
-            model_description::fmi3::fmi3(identity(), all_variables()),
-        )
-    })
-}
-
-/// The vessel's FMI 2.0 `modelDescription.xml`.
-pub fn xml() -> &'static str {
-    &descriptions().0.xml
-}
-
-/// The GUID of the vessel's FMI 2.0 interface.
-pub fn guid() -> &'static str {
-    &descriptions().0.token
-}
-
-/// The vessel's FMI 3.0 `modelDescription.xml`.
-pub fn xml3() -> &'static str {
-    &descriptions().1.xml
-}
-
-/// The instantiationToken of the vessel's FMI 3.0 interface.
-pub fn instantiation_token() -> &'static str {
-    &descriptions().1.token
+    &interface().vars
 }
 
 /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
 pub fn token(api: Api) -> &'static str {
-    match api {
-        Api::Fmi2 => guid(),
-        Api::Fmi3 => instantiation_token(),
-    }
+    interface().token(api)
+}
+
+/// The vessel's FMI 2.0 `modelDescription.xml`.
+pub fn xml() -> &'static str {
+    &interface().fmi2.xml
+}
+
+/// The GUID of the vessel's FMI 2.0 interface.
+pub fn guid() -> &'static str {
+    token(Api::Fmi2)
+}
+
+/// The vessel's FMI 3.0 `modelDescription.xml`.
+pub fn xml3() -> &'static str {
+    &interface().fmi3.xml
+}
+
+/// The instantiationToken of the vessel's FMI 3.0 interface.
+pub fn instantiation_token() -> &'static str {
+    token(Api::Fmi3)
 }
 
 /// Zero first-order derivatives of every Real input.
@@ -246,7 +236,6 @@ pub struct VesselState {
 /// The vessel behind the FMI layer: the parameters and inputs the master set, and the
 /// vessel once initialised.
 pub struct VesselModel {
-    vars: Rc<[Var]>,
     params: Params,
     inputs: Inputs,
     /// First-order input derivatives for the next step (fmi2SetRealInputDerivatives).
@@ -259,7 +248,6 @@ pub struct VesselModel {
 impl Default for VesselModel {
     fn default() -> Self {
         VesselModel {
-            vars: all_variables().into(),
             params: Params::default(),
             inputs: Inputs::default(),
             rates: zero_rates(),
@@ -300,16 +288,8 @@ impl VesselModel {
 }
 
 impl Model for VesselModel {
-    fn identity(&self) -> &Identity {
-        identity()
-    }
-
-    fn variables(&self) -> Rc<[Var]> {
-        self.vars.clone()
-    }
-
-    fn token(&self, api: Api) -> &str {
-        token(api)
+    fn interface(&self) -> Arc<Interface> {
+        interface().clone()
     }
 
     fn len(&self, v: &Var) -> usize {

@@ -7,9 +7,9 @@
 use crate::bounds::{short as num, Range};
 use crate::fluid::Bdf;
 use crate::fmi::logger::Logger;
-use crate::fmi::model::{Causality, Identity, Model, ModelState, StateFields, Var};
+use crate::fmi::model::{Causality, Identity, Interface, Model, ModelState, StateFields, Var};
 use crate::fmi::status::Api;
-use crate::model_description::{self, Description};
+use crate::model_description;
 use crate::params::{Numerics, Windkessel};
 use crate::units::{Unit, MMHG};
 use crate::variables::Kind;
@@ -17,7 +17,7 @@ use crate::vessel::{Inputs, MAX_SUBSTEPS};
 use crate::windkessel::WkHistory;
 use serde::{Deserialize, Serialize};
 use std::any::Any;
-use std::rc::Rc;
+use std::sync::Arc;
 use std::sync::OnceLock;
 
 /// Parameters (internal CGS units).
@@ -187,11 +187,16 @@ const ROLES: &[Row] = &[
     },
 ];
 
-/// Every variable (both interfaces).
-pub fn all_variables() -> &'static [Var] {
-    static VARS: OnceLock<Vec<Var>> = OnceLock::new();
-    VARS.get_or_init(|| {
-        ROLES
+/// The Windkessel's identity, variables and model descriptions.
+pub fn interface() -> &'static Arc<Interface> {
+    static IT: OnceLock<Arc<Interface>> = OnceLock::new();
+    IT.get_or_init(|| {
+        let identity = Identity {
+            name: "Windkessel3".into(),
+            description: "Three-element Windkessel (Z_art, R_VB, C; eqs 2.71-2.73 of the self-regulated vessel's thesis): a lumped terminal, served by the same FMI layer as SelfRegulatedVessel".into(),
+            experiment: ["0".into(), "2".into(), "0.001".into()],
+        };
+        let vars = ROLES
             .iter()
             .enumerate()
             .map(|(i, r)| {
@@ -218,55 +223,28 @@ pub fn all_variables() -> &'static [Var] {
                 }
             })
             .chain([Var::time(ROLES.len() as u32, ROLES.len())])
-            .collect()
+            .collect();
+        Arc::new(model_description::interface(identity, vars))
     })
 }
 
-pub fn identity() -> &'static Identity {
-    static ID: OnceLock<Identity> = OnceLock::new();
-    ID.get_or_init(|| Identity {
-        name: "Windkessel3".into(),
-        description: "Three-element Windkessel (Z_art, R_VB, C; eqs 2.71-2.73 of the self-regulated vessel's thesis): a lumped terminal, served by the same FMI layer as SelfRegulatedVessel".into(),
-        experiment: ["0".into(), "2".into(), "0.001".into()],
-    })
-}
-
-fn descriptions() -> &'static (Description, Description) {
-    static DOCS: OnceLock<(Description, Description)> = OnceLock::new();
-    DOCS.get_or_init(|| {
-        (
-            model_description::fmi2(identity(), all_variables()),
-            model_description::fmi3::fmi3(identity(), all_variables()),
-        )
-    })
-}
-
-/// The FMI 2.0 `modelDescription.xml`.
-pub fn xml() -> &'static str {
-    &descriptions().0.xml
-}
-
-/// The FMI 3.0 `modelDescription.xml`.
-pub fn xml3() -> &'static str {
-    &descriptions().1.xml
-}
-
-/// The GUID of the FMI 2.0 interface.
-pub fn guid() -> &'static str {
-    &descriptions().0.token
+/// Every variable (both interfaces).
+pub fn all_variables() -> &'static [Var] {
+    &interface().vars
 }
 
 /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
 pub fn token(api: Api) -> &'static str {
-    match api {
-        Api::Fmi2 => guid(),
-        Api::Fmi3 => &descriptions().1.token,
-    }
+    interface().token(api)
+}
+
+/// The GUID of the FMI 2.0 interface.
+pub fn guid() -> &'static str {
+    token(Api::Fmi2)
 }
 
 /// The Windkessel behind the FMI layer.
 pub struct WindkesselModel {
-    vars: Rc<[Var]>,
     params: WkParams,
     inputs: WkInputs,
     rates: WkInputs,
@@ -276,7 +254,6 @@ pub struct WindkesselModel {
 impl Default for WindkesselModel {
     fn default() -> Self {
         WindkesselModel {
-            vars: all_variables().into(),
             params: WkParams::default(),
             inputs: WkInputs::default(),
             rates: WkInputs {
@@ -316,16 +293,8 @@ fn downcast(state: &dyn Any) -> Result<&WkState, String> {
 }
 
 impl Model for WindkesselModel {
-    fn identity(&self) -> &Identity {
-        identity()
-    }
-
-    fn variables(&self) -> Rc<[Var]> {
-        self.vars.clone()
-    }
-
-    fn token(&self, api: Api) -> &str {
-        token(api)
+    fn interface(&self) -> Arc<Interface> {
+        interface().clone()
     }
 
     fn len(&self, _: &Var) -> usize {

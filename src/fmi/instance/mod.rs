@@ -6,12 +6,12 @@
 //! two standards differ, the instance asks its [`Api`].
 
 use super::logger::{Logger, DISCARD, ERROR, OK};
-use super::model::{Causality, Model, ModelState, Var};
+use super::model::{Causality, Interface, Model, ModelState, Var};
 use super::status::{Api, Status};
 use crate::bounds::short as num;
 use crate::variables::Kind;
 use serde::{Deserialize, Serialize};
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// Co-Simulation states (FMI 2.0 section 4.2.4; FMI 3.0 section 4.3 calls StepComplete
 /// and StepFailed Step Mode, and adds Configuration Mode, entered only through fmi3).
@@ -97,13 +97,13 @@ pub struct Instance {
     /// Relative tolerance of the error-controlled internal steps (None: fixed steps).
     tolerance: Option<f64>,
     pub model: Box<dyn Model>,
-    /// The model's variables, in value-reference order.
-    vars: Rc<[Var]>,
+    /// The model's identity, variables and tokens.
+    interface: Arc<Interface>,
 }
 
 impl Instance {
     pub fn new(log: Logger, api: Api, model: Box<dyn Model>) -> Instance {
-        let vars = model.variables();
+        let interface = model.interface();
         Instance {
             log,
             api,
@@ -112,13 +112,13 @@ impl Instance {
             stop_time: None,
             tolerance: None,
             model,
-            vars,
+            interface,
         }
     }
 
     /// The GUID or instantiationToken of the model's description in this API.
     pub fn token(&self) -> &str {
-        self.model.token(self.api)
+        self.interface.token(self.api)
     }
 
     /// Refuse a call outside its states, with a logged reason.
@@ -252,16 +252,22 @@ impl Instance {
         OK
     }
 
+    /// The index in the interface's variables of `vr` in this API.
+    fn index(&self, vr: u32) -> Option<usize> {
+        let vars = &self.interface.vars;
+        let i = vars.binary_search_by_key(&vr, |v| v.vr).ok()?;
+        vars[i].in_api(self.api).then_some(i)
+    }
+
     /// The variable behind `vr` in this API.
     fn variable(&self, vr: u32) -> Option<&Var> {
-        let i = self.vars.binary_search_by_key(&vr, |v| v.vr).ok()?;
-        Some(&self.vars[i]).filter(|v| v.in_api(self.api))
+        self.index(vr).map(|i| &self.interface.vars[i])
     }
 
     /// The valid value references of this API, for messages ("0..79 and 1000..1012").
     fn valid_range(&self) -> String {
         let mut runs: Vec<(u32, u32)> = Vec::new();
-        for v in self.vars.iter().filter(|v| v.in_api(self.api)) {
+        for v in self.interface.vars.iter().filter(|v| v.in_api(self.api)) {
             match runs.last_mut() {
                 Some((_, hi)) if *hi + 1 == v.vr => *hi = v.vr,
                 _ => runs.push((v.vr, v.vr)),
@@ -283,11 +289,12 @@ impl Instance {
         )
     }
 
-    /// The variable behind `vr`, if it exists and is of `kind` (else a logged error).
-    fn typed_variable(&self, call: &str, vr: u32, kind: Kind) -> Result<Var, Status> {
-        match self.variable(vr) {
-            Some(v) if v.kind == kind => Ok(v.clone()),
-            Some(v) => Err(self.fail(
+    /// The index of the variable behind `vr`, if it exists and is of `kind` (else a
+    /// logged error).
+    fn typed_index(&self, call: &str, vr: u32, kind: Kind) -> Result<usize, Status> {
+        match self.index(vr).map(|i| (i, &self.interface.vars[i])) {
+            Some((i, v)) if v.kind == kind => Ok(i),
+            Some((_, v)) => Err(self.fail(
                 call,
                 &format!(
                     "`{}` (vr {vr}) is {}, not {}",
@@ -307,14 +314,14 @@ impl Instance {
         if let Err(s) = self.check(call, allowed::GET) {
             return s;
         }
-        let vars = self.vars.clone();
+        let it = self.interface.clone();
+        let vars = &it.vars;
         let mut picked: Vec<&Var> = Vec::with_capacity(vrs.len());
         for &vr in vrs {
-            let i = match self.typed_variable(call, vr, kind) {
-                Ok(v) => vars.binary_search_by_key(&v.vr, |x| x.vr).expect("found"),
+            match self.typed_index(call, vr, kind) {
+                Ok(i) => picked.push(&vars[i]),
                 Err(s) => return s,
-            };
-            picked.push(&vars[i]);
+            }
         }
         if !self.model.built() && picked.iter().any(|v| v.causality == Causality::Output) {
             if let Err(e) = self.model.build(self.start_time) {
@@ -375,11 +382,12 @@ impl Instance {
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
         }
-        let vars = self.vars.clone();
+        let it = self.interface.clone();
+        let vars = &it.vars;
         let mut writes: Vec<(&Var, f64)> = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = match self.typed_variable(call, vr, kind) {
-                Ok(v) => &vars[vars.binary_search_by_key(&v.vr, |x| x.vr).expect("found")],
+            let v = match self.typed_index(call, vr, kind) {
+                Ok(i) => &vars[i],
                 Err(s) => return s,
             };
             match v.causality {
@@ -473,13 +481,13 @@ impl Instance {
         if let Err(s) = self.check(call, allowed::SET) {
             return s;
         }
-        let vars = self.vars.clone();
+        let it = self.interface.clone();
+        let vars = &it.vars;
         let mut writes: Vec<(&Var, f64)> = Vec::with_capacity(vrs.len());
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let Some(v) = self.variable(vr).map(|v| v.vr) else {
+            let Some(v) = self.index(vr).map(|i| &vars[i]) else {
                 return self.unknown_vr(call, vr);
             };
-            let v = &vars[vars.binary_search_by_key(&v, |x| x.vr).expect("found")];
             if v.causality != Causality::Input {
                 return self.fail(call, &format!("`{}` (vr {vr}) is not an input", v.name));
             }
