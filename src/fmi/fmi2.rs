@@ -220,7 +220,7 @@ unsafe fn get_values<T>(
             let Some(out) = slice_mut(value, nvr) else {
                 return null_argument(inst, call, "value");
             };
-            let mut tmp = vec![0.0; nvr];
+            let mut tmp = Vec::with_capacity(nvr);
             let status = inst.get_scalars(call, kind, vrs, &mut tmp);
             if status == OK {
                 for (o, t) in out.iter_mut().zip(tmp) {

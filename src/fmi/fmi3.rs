@@ -696,7 +696,7 @@ pub unsafe extern "C" fn fmi3GetUInt64(
                     &format!("nValues = {n_values} for {nvr} scalar variables"),
                 );
             }
-            let mut flat = vec![0.0; nvr];
+            let mut flat = Vec::with_capacity(nvr);
             let status = inst.get_scalars(call, Kind::UInt64, vrs, &mut flat);
             if status == OK {
                 for (o, v) in out.iter_mut().zip(flat) {

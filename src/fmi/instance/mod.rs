@@ -341,7 +341,10 @@ impl Instance {
             self.model.get(&picked[run..i], out);
             let mut at = from;
             for v in &picked[run..i] {
-                let n = self.model.len(v);
+                let n = match v.dimension {
+                    None => 1,
+                    Some(_) => self.model.len(v),
+                };
                 let si = v.si_per_cgs();
                 if si != 1.0 {
                     out[at..at + n].iter_mut().for_each(|x| *x *= si);
@@ -356,22 +359,25 @@ impl Instance {
         OK
     }
 
-    /// Read scalars of `kind` into `out` (one value per value reference).
-    pub fn get_scalars(&mut self, call: &str, kind: Kind, vrs: &[u32], out: &mut [f64]) -> Status {
-        let mut values = Vec::with_capacity(vrs.len());
-        let s = self.get(call, kind, vrs, &mut values);
-        if s == OK {
-            if values.len() != out.len() {
-                return self.fail(
-                    call,
-                    &format!(
-                        "{} values for {} value references (an array in a scalar getter)",
-                        values.len(),
-                        out.len()
-                    ),
-                );
-            }
-            out.copy_from_slice(&values);
+    /// Read scalars of `kind` into `out`, one value per value reference (an array is
+    /// refused: FMI 2.0 and FMI 3.0's UInt64 have none).
+    pub fn get_scalars(
+        &mut self,
+        call: &str,
+        kind: Kind,
+        vrs: &[u32],
+        out: &mut Vec<f64>,
+    ) -> Status {
+        let s = self.get(call, kind, vrs, out);
+        if s == OK && out.len() != vrs.len() {
+            return self.fail(
+                call,
+                &format!(
+                    "{} values for {} value references (an array in a scalar getter)",
+                    out.len(),
+                    vrs.len()
+                ),
+            );
         }
         s
     }
