@@ -11,6 +11,7 @@ pub mod fluid;
 pub mod fmi;
 pub mod model_description;
 pub mod models;
+pub mod network;
 pub mod params;
 pub mod presets;
 pub mod quadrature;

@@ -1,0 +1,163 @@
+//! The network file: openBF's YAML format (the keys its example networks use, SI
+//! units, `docs/model-card-network.md` §1), plus keys of ours for the wall law and the
+//! myogenic beds. Every value keeps the line it was read from, so that a wrong file is
+//! refused with the line and the reason ([`super::topology`] checks what the file means).
+
+use marked_yaml::Spanned;
+use serde::Deserialize;
+
+/// A number, text or count with the line it was read from.
+pub type At<T> = Spanned<T>;
+
+/// The line of a value (1-based; 0 if unknown).
+pub fn line<T>(v: &At<T>) -> usize {
+    v.span().start().map_or(0, |m| m.line())
+}
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkFile {
+    #[serde(rename = "project name")]
+    pub project_name: Option<At<String>>,
+    pub blood: Option<BloodFile>,
+    /// openBF's explicit solver (Courant number, cycles, output, convergence): read and
+    /// not used (the engine steps implicitly, model-card-network §1).
+    pub solver: Option<SolverFile>,
+    pub network: Vec<VesselFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BloodFile {
+    pub rho: At<f64>,
+    pub mu: At<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverFile {
+    #[serde(rename = "Ccfl")]
+    pub ccfl: Option<At<f64>>,
+    pub cycles: Option<At<f64>>,
+    pub jump: Option<At<f64>>,
+    #[serde(rename = "convergence tolerance")]
+    pub convergence_tolerance: Option<At<f64>>,
+}
+
+/// One vessel (a segment between nodes `sn` and `tn`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VesselFile {
+    pub label: At<String>,
+    pub sn: At<u32>,
+    pub tn: At<u32>,
+    /// Length [m].
+    #[serde(rename = "L")]
+    pub length: At<f64>,
+    /// Young's modulus [Pa] (the linear-elastic wall).
+    #[serde(rename = "E")]
+    pub young: Option<At<f64>>,
+    /// Lumen radius at zero transmural pressure [m]: uniform, or proximal and distal.
+    #[serde(rename = "R0")]
+    pub r0: Option<At<f64>>,
+    #[serde(rename = "Rp")]
+    pub rp: Option<At<f64>>,
+    #[serde(rename = "Rd")]
+    pub rd: Option<At<f64>>,
+    /// Wall thickness [m] (else from the radius).
+    pub h0: Option<At<f64>>,
+    /// Number of elements.
+    #[serde(rename = "M")]
+    pub elements: Option<At<u32>>,
+    /// External pressure [Pa].
+    #[serde(rename = "Pext")]
+    pub p_ext: Option<At<f64>>,
+    /// `Q` (a given flow) or `P` (a given pressure) at node `sn`.
+    pub inlet: Option<At<String>>,
+    #[serde(rename = "inlet file")]
+    pub inlet_file: Option<At<String>>,
+    #[serde(rename = "inlet number")]
+    pub inlet_number: Option<At<u32>>,
+    /// `wk2`, `wk3` or `reflection` at node `tn`; omitted with R1/Cc given: `wk2`.
+    pub outlet: Option<At<String>>,
+    #[serde(rename = "R1")]
+    pub r1: Option<At<f64>>,
+    #[serde(rename = "R2")]
+    pub r2: Option<At<f64>>,
+    #[serde(rename = "Cc")]
+    pub cc: Option<At<f64>>,
+    #[serde(rename = "Rt")]
+    pub rt: Option<At<f64>>,
+    #[serde(rename = "Pout")]
+    pub p_out: Option<At<f64>>,
+    /// Ours: `linear` (the thin linear-elastic tube of 1D network models, the default
+    /// for a vessel with `E`) or `hgo` (the thesis's thick wall with tone).
+    pub wall: Option<At<String>>,
+    /// Ours: a myogenic bed at node `tn` in place of a Windkessel.
+    pub bed: Option<BedFile>,
+}
+
+/// A myogenic bed: `n_parallel` self-regulated vessels of a preset, draining into their
+/// own Windkessel (R1, R2, Cc as an outlet's).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BedFile {
+    pub preset: At<String>,
+    pub n_parallel: At<f64>,
+    #[serde(rename = "R1")]
+    pub r1: Option<At<f64>>,
+    #[serde(rename = "R2")]
+    pub r2: Option<At<f64>>,
+    #[serde(rename = "Cc")]
+    pub cc: Option<At<f64>>,
+}
+
+/// A file that cannot be used: the line (0 if unknown) and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}: {reason}")]
+pub struct FileError {
+    pub line: usize,
+    pub reason: String,
+}
+
+impl FileError {
+    pub fn at(line: usize, reason: impl Into<String>) -> FileError {
+        FileError {
+            line,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Parse the text of a network file (its YAML and the keys' types).
+pub fn parse(text: &str) -> Result<NetworkFile, FileError> {
+    marked_yaml::from_yaml(0, text).map_err(|e| {
+        let (line, reason) = match &e {
+            marked_yaml::FromYamlError::ParseYaml(p) => (0, p.to_string()),
+            marked_yaml::FromYamlError::FromNode(n) => {
+                let line = match (n.start_mark(), &**n) {
+                    (Some(m), _) => m.line(),
+                    // the loader gives an unknown key no position: its first use as a key
+                    (None, marked_yaml::Error::UnknownFieldError(key, _, _)) => key_line(text, key),
+                    (None, _) => 0,
+                };
+                let path = n.path().map(|p| format!(" (at `{p}`)")).unwrap_or_default();
+                (line, format!("{n}{path}"))
+            }
+        };
+        FileError::at(line, reason)
+    })
+}
+
+/// The first line (1-based) on which `key` is a mapping key, 0 if none.
+fn key_line(text: &str, key: &str) -> usize {
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            let l = l.strip_prefix("- ").unwrap_or(l);
+            l.strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with(':'))
+        })
+        .map_or(0, |i| i + 1)
+}

@@ -1,0 +1,517 @@
+//! What a network file means, checked once: its segments, its nodes (inlets, junctions
+//! of any number of vessels, outlets) and their boundary conditions, in SI units. A
+//! file that cannot be run is refused with the line and the reason: a vessel's
+//! parameter out of its range, a dangling node, a part of the network without an
+//! inlet, an outlet without its condition, or a condition where vessels meet
+//! (`docs/model-card-network.md` §1).
+
+use super::file::{line, At, BedFile, FileError, NetworkFile, VesselFile};
+use crate::bounds::{short, Range};
+use std::collections::BTreeMap;
+
+/// Wall thickness of a vessel of lumen radius `r0` [m] where the file gives none:
+/// h0 = R0 (a e^(b R0) + c e^(d R0)), a = 0.2802, b = −505.3 m⁻¹, c = 0.1324,
+/// d = −11.14 m⁻¹ (the fit of 1D network models to arterial data, Avolio 1980, as in
+/// Alastruey et al. 2007 and openBF; `data/alastruey2007/README.md`).
+pub fn thickness_from_radius(r0: f64) -> f64 {
+    r0 * (0.2802 * (-505.3 * r0).exp() + 0.1324 * (-11.14 * r0).exp())
+}
+
+/// The wall law of a segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallLaw {
+    /// The thin linear-elastic tube of 1D network models: P − P_ext = β (√(A/A0) − 1),
+    /// β = (4/3) E h0 / R0 (Poisson ratio ½).
+    Linear { young: f64, h0: f64 },
+    /// The thesis's thick HGO wall with tone (the vessel's parameters).
+    Hgo,
+}
+
+/// One segment of the network, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    pub label: String,
+    /// The file's line of the vessel.
+    pub line: usize,
+    pub from: u32,
+    pub to: u32,
+    pub length: f64,
+    /// Lumen radius at zero transmural pressure, proximal and distal (tapered if they
+    /// differ).
+    pub r_proximal: f64,
+    pub r_distal: f64,
+    pub elements: u32,
+    pub p_ext: f64,
+    pub wall: WallLaw,
+}
+
+/// What closes a node that only one vessel reaches.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Terminal {
+    /// A given flow into the network (`inlet: Q`, the file's time series).
+    Flow { file: Option<String>, number: u32 },
+    /// A given pressure (`inlet: P`).
+    Pressure { file: Option<String>, number: u32 },
+    /// Two-element Windkessel: R1 in parallel with Cc, to `p_out`.
+    Windkessel2 { r1: f64, cc: f64, p_out: f64 },
+    /// Three-element Windkessel: R1 in series, then R2 in parallel with Cc, to `p_out`.
+    Windkessel3 {
+        r1: f64,
+        r2: f64,
+        cc: f64,
+        p_out: f64,
+    },
+    /// A reflection coefficient Rt in [−1, 1].
+    Reflection { rt: f64 },
+    /// A myogenic bed: `n_parallel` self-regulated vessels of `preset` into their own
+    /// three-element Windkessel.
+    Bed {
+        preset: String,
+        n_parallel: f64,
+        r1: f64,
+        r2: f64,
+        cc: f64,
+    },
+}
+
+/// A node where vessels meet (mass conserved, pressure continuous), or an end.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Node {
+    /// Two or more vessels: those ending here (`tn`) and those starting here (`sn`).
+    Junction {
+        incoming: Vec<usize>,
+        outgoing: Vec<usize>,
+    },
+    /// One vessel's end with its condition.
+    End { segment: usize, terminal: Terminal },
+}
+
+/// A checked network.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Network {
+    pub name: String,
+    pub rho: f64,
+    pub mu: f64,
+    pub segments: Vec<Segment>,
+    /// By node number.
+    pub nodes: BTreeMap<u32, Node>,
+}
+
+/// Ranges of a vessel's numbers (SI), with the reason, as the FMU's own parameters have.
+const LENGTH: Range = Range::new(1e-4, 2.0, "segments of 0.1 mm to 2 m");
+const RADIUS: Range = Range::new(1e-5, 0.05, "lumen radii of 10 µm to 5 cm");
+const YOUNG: Range = Range::new(1e3, 1e9, "Young's moduli of 1 kPa to 1 GPa");
+const THICKNESS: Range = Range::new(1e-6, 0.02, "walls of 1 µm to 2 cm");
+const ELEMENTS: Range = Range::new(1.0, 10_000.0, "1 to 10 000 elements");
+const PRESSURE: Range = Range::new(-6666.1, 133_322.0, "−50 to 1000 mmHg");
+const RESISTANCE: Range = Range::new(1e3, 1e16, "10³ to 10¹⁶ Pa·s/m³");
+const COMPLIANCE: Range = Range::new(1e-16, 1e-5, "10⁻¹⁶ to 10⁻⁵ m³/Pa");
+const REFLECTION: Range = Range::new(-1.0, 1.0, "a reflection coefficient, −1 to 1");
+const N_PARALLEL: Range = Range::new(1.0, 1e10, "1 to 10¹⁰ vessels");
+const DENSITY: Range = Range::new(500.0, 2000.0, "densities of 500 to 2000 kg/m³");
+const VISCOSITY: Range = Range::new(1e-4, 0.1, "viscosities of 0.1 to 100 mPa·s");
+
+/// `value` within `range`, else the line and the reason naming `what`.
+fn ranged(v: &At<f64>, range: Range, what: &str, label: &str) -> Result<f64, FileError> {
+    let x = **v;
+    if range.contains(x) {
+        Ok(x)
+    } else {
+        Err(FileError::at(
+            line(v),
+            format!("{label}: `{what}` = {} {}", short(x), range.reason(x)),
+        ))
+    }
+}
+
+fn required<'a>(
+    v: &'a Option<At<f64>>,
+    what: &str,
+    label: &str,
+    at: usize,
+    why: &str,
+) -> Result<&'a At<f64>, FileError> {
+    v.as_ref()
+        .ok_or_else(|| FileError::at(at, format!("{label}: `{what}` is missing ({why})")))
+}
+
+fn segment(v: &VesselFile) -> Result<Segment, FileError> {
+    let label = v.label.as_str();
+    let at = line(&v.label);
+    let length = ranged(&v.length, LENGTH, "L", label)?;
+    let (rp, rd) = match (&v.r0, &v.rp, &v.rd) {
+        (Some(r0), None, None) => {
+            let r = ranged(r0, RADIUS, "R0", label)?;
+            (r, r)
+        }
+        (None, Some(rp), Some(rd)) => (
+            ranged(rp, RADIUS, "Rp", label)?,
+            ranged(rd, RADIUS, "Rd", label)?,
+        ),
+        _ => {
+            return Err(FileError::at(
+                at,
+                format!("{label}: give the radius as `R0`, or as `Rp` and `Rd` (not both)"),
+            ))
+        }
+    };
+    let wall = match v.wall.as_ref().map(|w| (w.as_str(), line(w))) {
+        None | Some(("linear", _)) => {
+            let e = required(&v.young, "E", label, at, "the linear-elastic wall needs it")?;
+            let young = ranged(e, YOUNG, "E", label)?;
+            // the thickness from the mean radius where none is given
+            let h0 = match &v.h0 {
+                Some(h) => ranged(h, THICKNESS, "h0", label)?,
+                None => thickness_from_radius(0.5 * (rp + rd)),
+            };
+            WallLaw::Linear { young, h0 }
+        }
+        Some(("hgo", _)) => WallLaw::Hgo,
+        Some((other, l)) => {
+            return Err(FileError::at(
+                l,
+                format!("{label}: `wall` = {other:?}: use `linear` or `hgo`"),
+            ))
+        }
+    };
+    let elements = match &v.elements {
+        Some(m) => {
+            let n = **m as f64;
+            if !ELEMENTS.contains(n) {
+                return Err(FileError::at(
+                    line(m),
+                    format!("{label}: `M` = {n} {}", ELEMENTS.reason(n)),
+                ));
+            }
+            **m
+        }
+        // about one element per millimetre, as openBF's examples
+        None => ((length * 1e3).round() as u32).max(1),
+    };
+    let p_ext = match &v.p_ext {
+        Some(p) => ranged(p, PRESSURE, "Pext", label)?,
+        None => 0.0,
+    };
+    Ok(Segment {
+        label: label.to_string(),
+        line: at,
+        from: *v.sn,
+        to: *v.tn,
+        length,
+        r_proximal: rp,
+        r_distal: rd,
+        elements,
+        p_ext,
+        wall,
+    })
+}
+
+/// The inlet condition a vessel gives its node `sn`, if any.
+fn inlet(v: &VesselFile) -> Result<Option<Terminal>, FileError> {
+    let label = v.label.as_str();
+    let Some(kind) = &v.inlet else {
+        return Ok(None);
+    };
+    let file = v.inlet_file.as_ref().map(|f| f.to_string());
+    let number = v.inlet_number.as_ref().map_or(1, |n| **n);
+    match kind.as_str() {
+        "Q" => Ok(Some(Terminal::Flow { file, number })),
+        "P" => Ok(Some(Terminal::Pressure { file, number })),
+        other => Err(FileError::at(
+            line(kind),
+            format!(
+                "{label}: `inlet` = {other:?}: use `Q` (a given flow) or `P` (a given pressure)"
+            ),
+        )),
+    }
+}
+
+/// Whether a vessel carries any outlet key.
+fn has_outlet_keys(v: &VesselFile) -> Option<usize> {
+    let keys = [&v.r1, &v.r2, &v.cc, &v.rt, &v.p_out];
+    let first = keys.iter().find_map(|k| k.as_ref().map(line));
+    first
+        .or_else(|| v.outlet.as_ref().map(line))
+        .or_else(|| v.bed.as_ref().map(|b| line(&b.preset)))
+}
+
+fn bed(b: &BedFile, label: &str) -> Result<Terminal, FileError> {
+    let at = line(&b.preset);
+    if crate::presets::by_name_preset(&b.preset).is_none() {
+        return Err(FileError::at(
+            at,
+            format!(
+                "{label}: bed preset {:?} is not one of the presets",
+                b.preset.as_str()
+            ),
+        ));
+    }
+    let why = "the bed drains into its own three-element Windkessel";
+    Ok(Terminal::Bed {
+        preset: b.preset.to_string(),
+        n_parallel: ranged(&b.n_parallel, N_PARALLEL, "n_parallel", label)?,
+        r1: ranged(
+            required(&b.r1, "R1", label, at, why)?,
+            RESISTANCE,
+            "R1",
+            label,
+        )?,
+        r2: ranged(
+            required(&b.r2, "R2", label, at, why)?,
+            RESISTANCE,
+            "R2",
+            label,
+        )?,
+        cc: ranged(
+            required(&b.cc, "Cc", label, at, why)?,
+            COMPLIANCE,
+            "Cc",
+            label,
+        )?,
+    })
+}
+
+/// The outlet condition a vessel gives its node `tn` (it ends the network there).
+fn outlet(v: &VesselFile) -> Result<Terminal, FileError> {
+    let label = v.label.as_str();
+    let at = line(&v.label);
+    if let Some(b) = &v.bed {
+        return bed(b, label);
+    }
+    let p_out = match &v.p_out {
+        Some(p) => ranged(p, PRESSURE, "Pout", label)?,
+        None => 0.0,
+    };
+    let kind = match (&v.outlet, &v.rt, &v.r2) {
+        (Some(k), _, _) => k.as_str().to_string(),
+        (None, Some(_), _) => "reflection".into(),
+        (None, None, Some(_)) => "wk3".into(),
+        (None, None, None) => "wk2".into(),
+    };
+    let need = |x: &Option<At<f64>>, what: &str, range: Range| -> Result<f64, FileError> {
+        let why = format!("outlet `{kind}` needs it");
+        ranged(required(x, what, label, at, &why)?, range, what, label)
+    };
+    match kind.as_str() {
+        "wk2" => Ok(Terminal::Windkessel2 {
+            r1: need(&v.r1, "R1", RESISTANCE)?,
+            cc: need(&v.cc, "Cc", COMPLIANCE)?,
+            p_out,
+        }),
+        "wk3" => Ok(Terminal::Windkessel3 {
+            r1: need(&v.r1, "R1", RESISTANCE)?,
+            r2: need(&v.r2, "R2", RESISTANCE)?,
+            cc: need(&v.cc, "Cc", COMPLIANCE)?,
+            p_out,
+        }),
+        "reflection" => Ok(Terminal::Reflection {
+            rt: need(&v.rt, "Rt", REFLECTION)?,
+        }),
+        other => Err(FileError::at(
+            v.outlet.as_ref().map_or(at, line),
+            format!("{label}: `outlet` = {other:?}: use `wk2`, `wk3` or `reflection`"),
+        )),
+    }
+}
+
+impl Network {
+    /// Check a parsed network file.
+    pub fn from_file(file: &NetworkFile) -> Result<Network, FileError> {
+        let (rho, mu) = match &file.blood {
+            Some(b) => (
+                ranged(&b.rho, DENSITY, "rho", "blood")?,
+                ranged(&b.mu, VISCOSITY, "mu", "blood")?,
+            ),
+            None => (1060.0, 0.004),
+        };
+        if file.network.is_empty() {
+            return Err(FileError::at(0, "`network` lists no vessel"));
+        }
+        let mut segments = Vec::with_capacity(file.network.len());
+        let mut labels: BTreeMap<&str, usize> = BTreeMap::new();
+        for v in &file.network {
+            let s = segment(v)?;
+            if let Some(first) = labels.insert(v.label.as_str(), s.line) {
+                return Err(FileError::at(
+                    s.line,
+                    format!(
+                        "{}: the label is used twice (first at line {first})",
+                        s.label
+                    ),
+                ));
+            }
+            if s.from == s.to {
+                return Err(FileError::at(
+                    line(&v.tn),
+                    format!(
+                        "{}: `sn` = `tn` = {}: a vessel joins two nodes",
+                        s.label, s.to
+                    ),
+                ));
+            }
+            segments.push(s);
+        }
+        // which vessels start and end at each node
+        let mut starts: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
+        let mut ends: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
+        for (i, s) in segments.iter().enumerate() {
+            starts.entry(s.from).or_default().push(i);
+            ends.entry(s.to).or_default().push(i);
+        }
+        let mut nodes = BTreeMap::new();
+        let numbers: Vec<u32> = starts.keys().chain(ends.keys()).copied().collect();
+        for n in numbers {
+            if nodes.contains_key(&n) {
+                continue;
+            }
+            let out = starts.get(&n).cloned().unwrap_or_default();
+            let inc = ends.get(&n).cloned().unwrap_or_default();
+            let node = match (inc.as_slice(), out.as_slice()) {
+                // an end: the inlet of the vessel starting here, or the outlet of the one
+                // ending here
+                ([], [i]) => {
+                    let v = &file.network[*i];
+                    match inlet(v)? {
+                        Some(terminal) => Node::End {
+                            segment: *i,
+                            terminal,
+                        },
+                        None => {
+                            return Err(FileError::at(
+                                line(&v.sn),
+                                format!(
+                                    "{}: node {n} is dangling: no other vessel ends there and it has no `inlet`",
+                                    v.label.as_str()
+                                ),
+                            ))
+                        }
+                    }
+                }
+                ([i], []) => {
+                    let v = &file.network[*i];
+                    let keyed = has_outlet_keys(v).is_some();
+                    if !keyed {
+                        return Err(FileError::at(
+                            line(&v.tn),
+                            format!(
+                                "{}: node {n} ends the network but has no outlet condition (`R1`/`Cc`, `R1`/`R2`/`Cc`, `Rt` or `bed`)",
+                                v.label.as_str()
+                            ),
+                        ));
+                    }
+                    Node::End {
+                        segment: *i,
+                        terminal: outlet(v)?,
+                    }
+                }
+                _ => Node::Junction {
+                    incoming: inc,
+                    outgoing: out,
+                },
+            };
+            nodes.insert(n, node);
+        }
+        // conditions where vessels meet, and inlets anywhere else than a first node
+        for (i, v) in file.network.iter().enumerate() {
+            let label = v.label.as_str();
+            if let (Some(Node::Junction { .. }), Some(at)) =
+                (nodes.get(&segments[i].to), has_outlet_keys(v))
+            {
+                return Err(FileError::at(
+                    at,
+                    format!(
+                        "{label}: an outlet condition at node {}, where vessels meet (a junction)",
+                        segments[i].to
+                    ),
+                ));
+            }
+            if let (Some(Node::Junction { .. }), Some(k)) = (nodes.get(&segments[i].from), &v.inlet)
+            {
+                return Err(FileError::at(
+                    line(k),
+                    format!(
+                        "{label}: an `inlet` at node {}, where vessels meet (a junction)",
+                        segments[i].from
+                    ),
+                ));
+            }
+        }
+        let network = Network {
+            name: file
+                .project_name
+                .as_ref()
+                .map_or("network".into(), |n| n.to_string()),
+            rho,
+            mu,
+            segments,
+            nodes,
+        };
+        network.check_inlets()?;
+        Ok(network)
+    }
+
+    /// Every connected part of the network has an inlet (a part without one has no
+    /// flow source: its pressures are not determined by the inlets).
+    fn check_inlets(&self) -> Result<(), FileError> {
+        let n = self.segments.len();
+        let mut part: Vec<usize> = (0..n).collect();
+        fn root(part: &mut [usize], mut i: usize) -> usize {
+            while part[i] != i {
+                part[i] = part[part[i]];
+                i = part[i];
+            }
+            i
+        }
+        for node in self.nodes.values() {
+            if let Node::Junction { incoming, outgoing } = node {
+                let all: Vec<usize> = incoming.iter().chain(outgoing).copied().collect();
+                for w in all.windows(2) {
+                    let (a, b) = (root(&mut part, w[0]), root(&mut part, w[1]));
+                    part[a] = b;
+                }
+            }
+        }
+        let fed: Vec<usize> = self
+            .nodes
+            .values()
+            .filter_map(|node| match node {
+                Node::End {
+                    segment,
+                    terminal: Terminal::Flow { .. } | Terminal::Pressure { .. },
+                } => Some(*segment),
+                _ => None,
+            })
+            .collect();
+        let fed_roots: Vec<usize> = fed.iter().map(|s| root(&mut part, *s)).collect();
+        for i in 0..n {
+            if !fed_roots.contains(&root(&mut part, i)) {
+                let s = &self.segments[i];
+                return Err(FileError::at(
+                    s.line,
+                    format!(
+                        "{}: this part of the network has no inlet (no vessel in it has `inlet`)",
+                        s.label
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Read and check the network file `text`.
+    pub fn parse(text: &str) -> Result<Network, FileError> {
+        Network::from_file(&super::file::parse(text)?)
+    }
+
+    /// The terminals at the network's outlets, by node.
+    pub fn outlets(&self) -> impl Iterator<Item = (u32, &Segment, &Terminal)> {
+        self.nodes.iter().filter_map(|(n, node)| match node {
+            Node::End { segment, terminal }
+                if !matches!(terminal, Terminal::Flow { .. } | Terminal::Pressure { .. }) =>
+            {
+                Some((*n, &self.segments[*segment], terminal))
+            }
+            _ => None,
+        })
+    }
+}
