@@ -208,6 +208,37 @@ pub enum ToneMode {
     Nodewise,
 }
 
+/// A segment's thin linear-elastic wall (internal CGS units; `wall::LinearWall`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearWallParams {
+    /// Young's modulus E [dyn/cm²].
+    pub young: f64,
+    /// Wall thickness h0 [cm].
+    pub h0: f64,
+    /// Lumen radius at zero transmural pressure, at the inlet and at the outlet [cm]
+    /// (linear in between).
+    pub r_proximal: f64,
+    pub r_distal: f64,
+}
+
+impl LinearWallParams {
+    /// 1 kPa to 1 GPa.
+    pub const YOUNG: Range = Range::new(1e4, 1e10, "Young's moduli of 1 kPa to 1 GPa");
+    /// 1 µm to 2 cm.
+    pub const H0: Range = Range::new(1e-4, 2.0, "walls of 1 µm to 2 cm");
+    /// 10 µm to 5 cm.
+    pub const RADIUS: Range = Range::new(1e-3, 5.0, "lumen radii of 10 µm to 5 cm");
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        Self::YOUNG.check("young", self.young)?;
+        Self::H0.check("h0", self.h0)?;
+        Self::RADIUS.check("r_proximal", self.r_proximal)?;
+        Self::RADIUS.check("r_distal", self.r_distal)?;
+        Ok(())
+    }
+}
+
 /// All parameters of the vessel model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -229,6 +260,10 @@ pub struct Params {
     pub signalling: SignallingParams,
     /// Chemo-mechanics (Table 4.1 and the reconstruction; β = `chemo.beta`).
     pub chemo: ChemoParams,
+    /// A thin linear-elastic wall in place of the HGO wall (a network's large arteries,
+    /// `docs/model-card-network.md` §3): passive only, not an FMI parameter of the
+    /// single vessel.
+    pub linear_wall: Option<LinearWallParams>,
 }
 
 impl Default for Params {
@@ -244,6 +279,7 @@ impl Default for Params {
             n_parallel: 1.0,
             signalling: SignallingParams::default(),
             chemo: ChemoParams::default(),
+            linear_wall: None,
         }
     }
 }
@@ -359,6 +395,15 @@ impl Params {
         Self::N_PARALLEL.check("n_parallel", self.n_parallel)?;
         self.signalling.validate()?;
         self.chemo.validate()?;
+        if let Some(l) = &self.linear_wall {
+            l.validate()?;
+            check(
+                "active",
+                self.active as u8 as f64,
+                !self.active,
+                "a linear-elastic wall carries no tone: set active = false",
+            )?;
+        }
         Ok(())
     }
 

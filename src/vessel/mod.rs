@@ -27,7 +27,7 @@ use crate::params::{ParamError, Params, ToneMode};
 use crate::signalling::{self, Interventions};
 use crate::tridiag;
 use crate::units::MMHG;
-use crate::wall::{Passive, Wall, WallError, WallState};
+use crate::wall::{LinearWall, Passive, Wall, WallError, WallState};
 use crate::windkessel::WkHistory;
 use terminal::{Rows, Terminal};
 
@@ -138,6 +138,8 @@ pub struct Vessel {
     /// n_parallel vessels sees it.
     outlet: Terminal,
     wall: Wall,
+    /// A linear-elastic wall in place of the HGO one (passive: network segments).
+    linear: Option<LinearWall>,
     seg: Segment,
     state: State,
     /// The state before the current step (restored if it fails); kept to reuse its memory.
@@ -173,20 +175,34 @@ impl Vessel {
             friction: params.numerics.friction,
         };
         let net = signalling::Network::new(&params.signalling);
-        let rest = wall
-            .solve(0.0, params.geometry.r_inner_lf(), &Passive)
-            .map_err(|source| VesselError::Wall { node: 0, source })?;
+        let linear = params.linear_wall.map(|l| LinearWall::new(&l, n));
+        // every node's wall at zero transmural pressure
+        let rests: Vec<WallState> = match &linear {
+            Some(l) => (0..=n)
+                .map(|j| {
+                    l.state(j, 0.0)
+                        .map_err(|source| VesselError::Wall { node: j, source })
+                })
+                .collect::<Result<_, _>>()?,
+            None => {
+                let rest = wall
+                    .solve(0.0, params.geometry.r_inner_lf(), &Passive)
+                    .map_err(|source| VesselError::Wall { node: 0, source })?;
+                vec![rest; n + 1]
+            }
+        };
         let nodes = |v: f64| vec![v; n + 1];
+        let of = |f: fn(&WallState) -> f64| rests.iter().map(f).collect::<Vec<f64>>();
         let state = State {
             time: 0.0,
             p: nodes(0.0),
             q: nodes(0.0),
-            a: nodes(rest.area()),
-            c: nodes(rest.compliance()),
-            r_inner: nodes(rest.r_inner),
-            r_outer: nodes(rest.r_outer),
+            a: of(WallState::area),
+            c: of(WallState::compliance),
+            r_inner: of(|w| w.r_inner),
+            r_outer: of(|w| w.r_outer),
             p_ext: 0.0,
-            a_prev: nodes(rest.area()),
+            a_prev: of(WallState::area),
             q_prev: nodes(0.0),
             dt_prev: None,
             dt_next: None,
@@ -206,9 +222,9 @@ impl Vessel {
                     ToneMode::Nodewise => n + 1,
                 }
             ],
-            sliding: nodes(0.0)
+            sliding: rests
                 .iter()
-                .map(|_| SlidingState::at_rest(U_INITIAL, rest.lambda_mid))
+                .map(|w| SlidingState::at_rest(U_INITIAL, w.lambda_mid))
                 .collect(),
             a_rate: nodes(0.0),
             merged: 0.0,
@@ -217,6 +233,7 @@ impl Vessel {
             params,
             outlet: Terminal::outlet(&params.windkessel, params.n_parallel),
             wall,
+            linear,
             seg,
             backup: state.clone(),
             state,
@@ -251,9 +268,11 @@ impl Vessel {
 
     /// Wall state at one node for transmural pressure `p` (warm-started at `guess`).
     fn solve_wall(&self, node: usize, p: f64, guess: f64) -> Result<WallState, VesselError> {
-        self.wall
-            .solve(p, guess, &Passive)
-            .map_err(|source| VesselError::Wall { node, source })
+        match &self.linear {
+            Some(l) => l.state(node, p),
+            None => self.wall.solve(p, guess, &Passive),
+        }
+        .map_err(|source| VesselError::Wall { node, source })
     }
 
     /// Chemo-mechanical inputs of a signalling state (none with `active = false`).

@@ -11,7 +11,9 @@ pub use crate::quadrature::{simpson_weight, Rule};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+mod linear;
 mod table;
+pub use linear::LinearWall;
 pub use table::PassiveTable;
 
 /// Why the wall could not carry a pressure.
