@@ -313,3 +313,73 @@ fn a_myogenic_bed_names_a_preset_and_its_windkessel() {
     let e = refused(&bed.replace("      R2: 2e9\n", ""));
     assert!(e.to_string().contains("`R2` is missing"), "{e}");
 }
+
+#[test]
+fn every_segment_of_the_circle_of_willis_is_a_vessel_with_its_published_wall() {
+    use self_regulated_vessel::network::topology::thickness_from_radius;
+    use self_regulated_vessel::params::Params;
+    use self_regulated_vessel::vessel::{Inputs, Vessel};
+    let net = circle_of_willis();
+    let mmhg_pa = 133.322;
+    for s in &net.segments {
+        let p = s.vessel_params(&net, &Params::default()).unwrap();
+        let mut v = Vessel::new(p).unwrap();
+        // at a uniform 100 mmHg (no flow) every node has the law's area, computed here in
+        // SI from the file's numbers: A = A0 (1 + P/β)², β = (4/3) E h0 / R0
+        let p_si = 100.0 * mmhg_pa;
+        let bc = Inputs {
+            p_in: p_si * 10.0,
+            p_out: p_si * 10.0,
+            ..Inputs::default()
+        };
+        v.initialize(&bc).unwrap();
+        let WallLaw::Linear { young, h0 } = s.wall else {
+            unreachable!()
+        };
+        assert_eq!(h0, thickness_from_radius(s.r_proximal));
+        let beta = 4.0 / 3.0 * young * h0 / s.r_proximal;
+        let a = std::f64::consts::PI * s.r_proximal.powi(2) * (1.0 + p_si / beta).powi(2);
+        for a_cgs in &v.state().a {
+            let a_si = a_cgs * 1e-4;
+            assert!((a_si - a).abs() < 1e-9 * a, "{}: {a_si} vs {a}", s.label);
+        }
+    }
+    // an HGO segment has no wall from the file yet: refused with the reason
+    let mut hgo = net.segments[0].clone();
+    hgo.wall = WallLaw::Hgo;
+    let e = hgo.vessel_params(&net, &Params::default()).unwrap_err();
+    assert!(e.contains("needs its wall from a preset"), "{e}");
+}
+
+#[test]
+fn the_middle_cerebral_artery_carries_the_exact_steady_flow_of_its_published_wall() {
+    use self_regulated_vessel::params::Params;
+    use self_regulated_vessel::vessel::{Inputs, Vessel};
+    use std::f64::consts::PI;
+    let net = circle_of_willis();
+    let s = net.segments.iter().find(|s| s.label == "L-MCA").unwrap();
+    let mut v = Vessel::new(s.vessel_params(&net, &Params::default()).unwrap()).unwrap();
+    // in SI, from the file's numbers: K − ρQ² ln(A_in/A_out) = 8πμLQ (tests/linear_wall.rs)
+    let (p_in, p_out) = (100.5 * 133.322, 99.5 * 133.322);
+    v.initialize(&Inputs {
+        p_in: p_in * 10.0,
+        p_out: p_out * 10.0,
+        ..Inputs::default()
+    })
+    .unwrap();
+    let WallLaw::Linear { young, h0 } = s.wall else {
+        unreachable!()
+    };
+    let beta = 4.0 / 3.0 * young * h0 / s.r_proximal;
+    let a0 = PI * s.r_proximal.powi(2);
+    let (x_in, x_out) = (1.0 + p_in / beta, 1.0 + p_out / beta);
+    let k = a0 * a0 * beta * (x_in.powi(5) - x_out.powi(5)) / 5.0;
+    let qa = net.rho * (x_in * x_in / (x_out * x_out)).ln();
+    let qb = 8.0 * PI * net.mu * s.length;
+    let exact = 2.0 * k / (qb + (qb * qb + 4.0 * qa * k).sqrt());
+    let q_si = v.outputs().q_in * 1e-6;
+    assert!(
+        (q_si - exact).abs() < 1e-8 * exact,
+        "{q_si} vs {exact} m³/s"
+    );
+}

@@ -5,6 +5,7 @@
 //! these (issue 17).
 
 pub mod file;
+pub mod segment;
 pub mod topology;
 
 pub use file::FileError;
