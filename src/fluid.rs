@@ -110,6 +110,10 @@ pub struct Segment {
     /// Blood viscosity, constant or a function of the node's area (eq 2.56's μ).
     pub viscosity: Viscosity,
     pub friction: Friction,
+    /// Q²/A just upstream of the inlet and just downstream of the outlet, where the
+    /// segment continues another across a joint of a network (None at a boundary): the
+    /// upwinded convection at an end node then reaches across, as at an inner node.
+    pub ghosts: [Option<f64>; 2],
 }
 
 impl Segment {
@@ -124,6 +128,11 @@ impl Segment {
     fn convection(&self, lin: &[NodeLin], j: usize) -> f64 {
         let u = |i: usize| lin[i].q * lin[i].q / lin[i].a;
         let n = self.n_elements;
+        match (j, lin[j].q >= 0.0, self.ghosts) {
+            (0, true, [Some(before), _]) => return (u(0) - before) / self.dz,
+            (j, false, [_, Some(after)]) if j == n => return (after - u(n)) / self.dz,
+            _ => {}
+        }
         let backward = if lin[j].q >= 0.0 { j > 0 } else { j == n };
         if backward {
             (u(j) - u(j - 1)) / self.dz
@@ -234,6 +243,7 @@ mod tests {
             rho: 1.06,
             viscosity: Viscosity::Constant(0.04),
             friction: Friction::Implicit,
+            ghosts: [None, None],
         };
         let a = 1e-4;
         let lin = [NodeLin {

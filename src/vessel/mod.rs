@@ -173,6 +173,7 @@ impl Vessel {
             rho: params.blood.rho,
             viscosity: params.blood.viscosity(),
             friction: params.numerics.friction,
+            ghosts: [None, None],
         };
         let net = signalling::Network::new(&params.signalling);
         let linear = params.linear_wall.map(|l| LinearWall::new(&l, n));
@@ -264,6 +265,20 @@ impl Vessel {
     /// Number of nodes (elements + 1).
     pub fn n_nodes(&self) -> usize {
         self.seg.n_elements + 1
+    }
+
+    /// Q²/A at node `node` in the next step's first linearisation (of length `dt`): what
+    /// a segment joined to this one in a network sees across the joint.
+    pub fn convective_flux(&self, node: usize, dt: f64) -> f64 {
+        let q = self.state.q[node];
+        q * q / self.predicted_area(node, dt)
+    }
+
+    /// The convective fluxes just beyond the inlet and the outlet when the vessel
+    /// continues others across joints of a network (None: a boundary, as for the single
+    /// vessel).
+    pub fn set_convection_ghosts(&mut self, ghosts: [Option<f64>; 2]) {
+        self.seg.ghosts = ghosts;
     }
 
     /// Wall state at one node for transmural pressure `p` (warm-started at `guess`).

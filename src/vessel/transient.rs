@@ -297,6 +297,16 @@ impl Vessel {
 
     /// The first pass's history and linearisation into `work` (`hist`, `lin`): step n's
     /// state, with the tone's predicted area, for a step of `dt` to `bc`.
+    /// The area of node `j` a step of `dt` is linearised about: A^n moved by the active
+    /// state's rate over the last step (an extrapolation; as a safeguard it may not halve
+    /// or double A^n in one step, which no test scenario reaches, e.g. 1 s steps through a
+    /// washout).
+    pub(super) fn predicted_area(&self, j: usize, dt: f64) -> f64 {
+        let st = &self.state;
+        let a = st.a[j] + st.a_rate.get(j).copied().unwrap_or(0.0) * dt;
+        a.clamp(0.5 * st.a[j], 2.0 * st.a[j])
+    }
+
     pub(super) fn first_linearisation(&self, dt: f64, bc: &Inputs, work: &mut Workspace) {
         let st = &self.state;
         work.hist.clear();
@@ -308,16 +318,10 @@ impl Vessel {
         }));
         // linearise about step n; A^n was solved under st.p_ext, so shift its pressure;
         // the active state moves A at fixed pressure: predict it from the last step's rate
-        // (an extrapolation; as a safeguard it may not halve or double A^n in one step,
-        // which no test scenario reaches, e.g. 1 s steps through a washout)
         let shift = bc.p_ext - st.p_ext;
-        let predicted = |j: usize| {
-            let a = st.a[j] + st.a_rate.get(j).copied().unwrap_or(0.0) * dt;
-            a.clamp(0.5 * st.a[j], 2.0 * st.a[j])
-        };
         work.lin.clear();
         work.lin.extend((0..st.a.len()).map(|j| NodeLin {
-            a: predicted(j),
+            a: self.predicted_area(j, dt),
             c: st.c[j],
             q: st.q[j],
             p: st.p[j] + shift,

@@ -1,0 +1,357 @@
+//! The network engine, first form (`docs/model-card-network.md` §4): every segment a
+//! vessel, stepped in lockstep. In each internal step each segment reports its port
+//! response, (q_in, q_out) = Y (p_in, p_out) + g (`Vessel::port_response`: its
+//! tridiagonal system with one linearisation pass, the thesis's scheme); the node
+//! pressures are then one linear solve (mass conserved at every junction, the pressure
+//! continuous; a given flow at an inlet, a Windkessel's own affine flow at an outlet), and
+//! each segment takes its step to the solved end pressures. No rollback, no outer
+//! iteration: with one pass the step's end flows are exactly the response at those
+//! pressures, so the junctions conserve mass to rounding.
+
+use super::terminals::{self, TerminalState};
+use super::topology::{Network, Node, Terminal};
+use crate::fluid::Bdf;
+use crate::params::Params;
+use crate::units::Unit;
+use crate::vessel::{Inputs, PortResponse, Vessel};
+use crate::windkessel::WkHistory;
+use nalgebra::{DMatrix, DVector};
+use std::collections::BTreeMap;
+
+/// A network of vessels stepped as one.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    net: Network,
+    vessels: Vec<Vessel>,
+    /// Pressure of every node [dyn/cm²].
+    p: BTreeMap<u32, f64>,
+    /// The capacitors of the Windkessel outlets, by node.
+    capacitors: BTreeMap<u32, TerminalState>,
+    dt: f64,
+    dt_prev: Option<f64>,
+    time: f64,
+}
+
+/// Internal (CGS) value of an SI value in `unit`.
+fn cgs(si: f64, unit: Unit) -> f64 {
+    si / unit.si_per_cgs()
+}
+
+/// A Windkessel outlet's elements in CGS: (R1, R2 or None for two elements, Cc, p_out).
+fn windkessel(t: &Terminal) -> Option<(f64, Option<f64>, f64, f64)> {
+    let (r, c, p) = (Unit::Resistance, Unit::Compliance, Unit::Pressure);
+    match *t {
+        Terminal::Windkessel2 { r1, cc, p_out } => {
+            Some((cgs(r1, r), None, cgs(cc, c), cgs(p_out, p)))
+        }
+        Terminal::Windkessel3 { r1, r2, cc, p_out } => {
+            Some((cgs(r1, r), Some(cgs(r2, r)), cgs(cc, c), cgs(p_out, p)))
+        }
+        _ => None,
+    }
+}
+
+impl Engine {
+    /// The engine of `net` with internal steps of `dt` (each segment's dt_max), the
+    /// numerics of `base`. Reflections and myogenic beds are not stepped yet.
+    pub fn new(net: Network, base: &Params, dt: f64) -> Result<Engine, String> {
+        let mut base = *base;
+        base.numerics.dt_max = dt;
+        base.numerics.picard_passes = 1;
+        let vessels = net
+            .segments
+            .iter()
+            .map(|s| {
+                let p = s.vessel_params(&net, &base)?;
+                Vessel::new(p).map_err(|e| format!("{}: {e}", s.label))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (n, node) in &net.nodes {
+            if let Node::End { terminal, .. } = node {
+                if matches!(terminal, Terminal::Reflection { .. } | Terminal::Bed { .. }) {
+                    return Err(format!(
+                        "node {n}: {terminal:?} outlets are not stepped by the engine yet"
+                    ));
+                }
+            }
+        }
+        let p = net.nodes.keys().map(|n| (*n, 0.0)).collect();
+        Ok(Engine {
+            net,
+            vessels,
+            p,
+            capacitors: BTreeMap::new(),
+            dt,
+            dt_prev: None,
+            time: 0.0,
+        })
+    }
+
+    /// Every segment at rest at the uniform pressure `p0` [dyn/cm²] (no flow), the
+    /// Windkessels' capacitors too.
+    pub fn at_rest(&mut self, p0: f64) -> Result<(), String> {
+        let bc = Inputs {
+            p_in: p0,
+            p_out: p0,
+            ..Inputs::default()
+        };
+        for (v, s) in self.vessels.iter_mut().zip(&self.net.segments) {
+            v.initialize(&bc).map_err(|e| format!("{}: {e}", s.label))?;
+        }
+        self.p.values_mut().for_each(|p| *p = p0);
+        self.capacitors = self
+            .net
+            .nodes
+            .iter()
+            .filter(|(_, node)| {
+                matches!(node, Node::End { terminal, .. } if windkessel(terminal).is_some())
+            })
+            .map(|(n, _)| {
+                let hist = WkHistory {
+                    x_now: p0,
+                    x_prev: p0,
+                };
+                (*n, TerminalState { hist })
+            })
+            .collect();
+        self.dt_prev = None;
+        self.time = 0.0;
+        Ok(())
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn network(&self) -> &Network {
+        &self.net
+    }
+
+    /// Segment `k`'s vessel.
+    pub fn vessel(&self, k: usize) -> &Vessel {
+        &self.vessels[k]
+    }
+
+    /// The pressure of node `n` [dyn/cm²].
+    pub fn pressure(&self, n: u32) -> f64 {
+        self.p[&n]
+    }
+
+    /// One internal step to the inlets' values at its end, `given(node)`: a flow
+    /// [cm³/s] at a flow inlet, a pressure [dyn/cm²] at a pressure end. On error the
+    /// engine is as before the step.
+    pub fn step(&mut self, given: &dyn Fn(u32) -> f64) -> Result<(), String> {
+        let dt = self.dt;
+        self.join_convection();
+        let responses = self.responses()?;
+        let p_new = self.node_pressures(&responses, given)?;
+        let backup = self.vessels.clone();
+        for (k, s) in self.net.segments.iter().enumerate() {
+            let (a, b) = (self.p[&s.from], self.p[&s.to]);
+            let (a1, b1) = (p_new[&s.from], p_new[&s.to]);
+            let start = Inputs {
+                p_in: a,
+                p_out: b,
+                ..Inputs::default()
+            };
+            let rate = Inputs {
+                p_in: (a1 - a) / dt,
+                p_out: (b1 - b) / dt,
+                p_venous: 0.0,
+                p_ext: 0.0,
+                ..Inputs::default()
+            };
+            if let Err(e) = self.vessels[k].step(dt, &start, &rate) {
+                self.vessels = backup;
+                return Err(format!("{} at t = {} s: {e}", s.label, self.time));
+            }
+        }
+        let bdf = Bdf::new(dt, self.dt_prev);
+        for (n, c) in self.capacitors.iter_mut() {
+            let Some(Node::End { terminal, .. }) = self.net.nodes.get(n) else {
+                continue;
+            };
+            let (r1, r2, cc, p_out) = windkessel(terminal).expect("a Windkessel outlet");
+            let x =
+                terminals::capacitor_pressure(r2.map(|r2| (r1, r2, cc, p_out)), p_new[n], &bdf, c);
+            c.hist = WkHistory {
+                x_now: x,
+                x_prev: c.hist.x_now,
+            };
+        }
+        self.p = p_new;
+        self.dt_prev = Some(dt);
+        self.time += dt;
+        Ok(())
+    }
+
+    /// Across a joint of two vessels (one in, one out), each end's upwinded convection
+    /// reaches into the other, as at an inner node of one vessel: a vessel split in
+    /// series is the vessel. At a junction of three or more the ends stay one-sided.
+    fn join_convection(&mut self) {
+        let dt = self.dt;
+        let joint = |n: u32| match self.net.nodes.get(&n) {
+            Some(Node::Junction { incoming, outgoing })
+                if incoming.len() == 1 && outgoing.len() == 1 =>
+            {
+                Some((incoming[0], outgoing[0]))
+            }
+            _ => None,
+        };
+        let ghosts: Vec<[Option<f64>; 2]> = self
+            .net
+            .segments
+            .iter()
+            .map(|s| {
+                let before = joint(s.from).map(|(up, _)| {
+                    let v = &self.vessels[up];
+                    v.convective_flux(v.n_nodes() - 2, dt)
+                });
+                let after = joint(s.to).map(|(_, down)| self.vessels[down].convective_flux(1, dt));
+                [before, after]
+            })
+            .collect();
+        for (v, g) in self.vessels.iter_mut().zip(ghosts) {
+            v.set_convection_ghosts(g);
+        }
+    }
+
+    fn responses(&self) -> Result<Vec<PortResponse>, String> {
+        self.vessels
+            .iter()
+            .zip(&self.net.segments)
+            .map(|(v, s)| {
+                let bc = Inputs {
+                    p_in: self.p[&s.from],
+                    p_out: self.p[&s.to],
+                    ..Inputs::default()
+                };
+                v.port_response(self.dt, &bc)
+                    .map_err(|e| format!("{}: {e}", s.label))
+            })
+            .collect()
+    }
+
+    /// The node pressures at the step's end: one row per node whose pressure is not
+    /// given (a junction's mass balance, a flow inlet's flow, an outlet's terminal).
+    fn node_pressures(
+        &self,
+        r: &[PortResponse],
+        given: &dyn Fn(u32) -> f64,
+    ) -> Result<BTreeMap<u32, f64>, String> {
+        let bdf = Bdf::new(self.dt, self.dt_prev);
+        let fixed = |node: &Node| {
+            matches!(
+                node,
+                Node::End {
+                    terminal: Terminal::Pressure { .. },
+                    ..
+                }
+            )
+        };
+        let unknown: Vec<u32> = self
+            .net
+            .nodes
+            .iter()
+            .filter(|(_, node)| !fixed(node))
+            .map(|(n, _)| *n)
+            .collect();
+        let index: BTreeMap<u32, usize> =
+            unknown.iter().enumerate().map(|(i, n)| (*n, i)).collect();
+        let nu = unknown.len();
+        let (mut m, mut b) = (DMatrix::<f64>::zeros(nu, nu), DVector::<f64>::zeros(nu));
+        // a term c · p(node) of row `row`: into the matrix, or, given, into the rhs
+        let add =
+            |row: usize, node: u32, c: f64, m: &mut DMatrix<f64>, b: &mut DVector<f64>| match index
+                .get(&node)
+            {
+                Some(&i) => m[(row, i)] += c,
+                None => b[row] -= c * given(node),
+            };
+        let segs = &self.net.segments;
+        for (&n, node) in &self.net.nodes {
+            let Some(&row) = index.get(&n) else { continue };
+            match node {
+                // Σ q_out of the vessels arriving − Σ q_in of those leaving = 0
+                Node::Junction { incoming, outgoing } => {
+                    for &k in incoming {
+                        let ([_, [y10, y11]], g) = (r[k].y, r[k].g);
+                        add(row, segs[k].from, y10, &mut m, &mut b);
+                        add(row, segs[k].to, y11, &mut m, &mut b);
+                        b[row] -= g[1];
+                    }
+                    for &k in outgoing {
+                        let ([[y00, y01], _], g) = (r[k].y, r[k].g);
+                        add(row, segs[k].from, -y00, &mut m, &mut b);
+                        add(row, segs[k].to, -y01, &mut m, &mut b);
+                        b[row] += g[0];
+                    }
+                }
+                Node::End {
+                    segment: k,
+                    terminal: Terminal::Flow { .. },
+                } => {
+                    let ([[y00, y01], _], g) = (r[*k].y, r[*k].g);
+                    add(row, segs[*k].from, y00, &mut m, &mut b);
+                    add(row, segs[*k].to, y01, &mut m, &mut b);
+                    b[row] += given(n) - g[0];
+                }
+                Node::End {
+                    segment: k,
+                    terminal,
+                } => {
+                    let (r1, r2, cc, p_out) = windkessel(terminal).expect("checked in new");
+                    let c = &self.capacitors[&n];
+                    let t = match r2 {
+                        None => terminals::windkessel2(r1, cc, p_out, &bdf, c),
+                        Some(r2) => terminals::windkessel3(r1, r2, cc, p_out, &bdf, c),
+                    };
+                    // q_out of the vessel = the terminal's flow y p + g
+                    let ([_, [y10, y11]], g) = (r[*k].y, r[*k].g);
+                    add(row, segs[*k].from, y10, &mut m, &mut b);
+                    add(row, segs[*k].to, y11 - t.y, &mut m, &mut b);
+                    b[row] += t.g - g[1];
+                }
+            }
+        }
+        let x = m
+            .lu()
+            .solve(&b)
+            .ok_or_else(|| format!("the node pressures at t = {} s are singular", self.time))?;
+        let mut p = BTreeMap::new();
+        for (&n, node) in &self.net.nodes {
+            let v = match index.get(&n) {
+                Some(&i) => x[i],
+                None if fixed(node) => given(n),
+                None => unreachable!("every node is known or unknown"),
+            };
+            if !v.is_finite() {
+                return Err(format!(
+                    "node {n}: pressure not finite at t = {} s",
+                    self.time
+                ));
+            }
+            p.insert(n, v);
+        }
+        Ok(p)
+    }
+
+    /// The largest mass imbalance of a junction after the last step [cm³/s]:
+    /// |Σ q_out of the vessels arriving − Σ q_in of those leaving|.
+    pub fn junction_imbalance(&self) -> f64 {
+        let q_in = |k: usize| self.vessels[k].state().q[0];
+        let q_out = |k: usize| *self.vessels[k].state().q.last().expect("nodes");
+        self.net
+            .nodes
+            .values()
+            .filter_map(|node| match node {
+                Node::Junction { incoming, outgoing } => {
+                    let arriving: f64 = incoming.iter().map(|&k| q_out(k)).sum();
+                    let leaving: f64 = outgoing.iter().map(|&k| q_in(k)).sum();
+                    Some((arriving - leaving).abs())
+                }
+                Node::End { .. } => None,
+            })
+            .fold(0.0, f64::max)
+    }
+}
