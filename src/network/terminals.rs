@@ -4,7 +4,7 @@
 
 use crate::fluid::Bdf;
 use crate::params::Windkessel;
-use crate::windkessel::WkHistory;
+use crate::windkessel::{WkHistory, ZRow};
 
 /// A Windkessel terminal's state: the capacitor's pressure history (x = pressure on C).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -28,8 +28,20 @@ pub fn windkessel2(r1: f64, cc: f64, p_out: f64, bdf: &Bdf, s: &TerminalState) -
     }
 }
 
-/// Three-element Windkessel: R1 from the node to node Z, R2 from Z to `p_out`, Cc at Z
-/// (the vessel's own row, eqs 2.71-2.73 of `crate::windkessel`), Z eliminated.
+/// Node Z's row of a three-element Windkessel: the vessel's own (eqs 2.71-2.73 of
+/// `crate::windkessel`).
+fn z_row(r1: f64, r2: f64, cc: f64, p_out: f64, bdf: &Bdf, s: &TerminalState) -> ZRow {
+    let wk = Windkessel {
+        enabled: true,
+        z_art: r1,
+        r_vb: r2,
+        c_wk: cc,
+    };
+    wk.z_row(bdf, &s.hist, p_out, 0.0)
+}
+
+/// Three-element Windkessel: R1 from the node to node Z, R2 from Z to `p_out`, Cc at Z,
+/// Z eliminated.
 pub fn windkessel3(
     r1: f64,
     r2: f64,
@@ -38,13 +50,7 @@ pub fn windkessel3(
     bdf: &Bdf,
     s: &TerminalState,
 ) -> TerminalResponse {
-    let wk = Windkessel {
-        enabled: true,
-        z_art: r1,
-        r_vb: r2,
-        c_wk: cc,
-    };
-    let row = wk.z_row(bdf, &s.hist, p_out, 0.0);
+    let row = z_row(r1, r2, cc, p_out, bdf, s);
     // P_Z = (rhs − c_out p)/c_z, q = (p − P_Z)/R1
     TerminalResponse {
         y: (1.0 + row.c_out / row.c_z) / r1,
@@ -63,13 +69,7 @@ pub fn capacitor_pressure(
     match three {
         None => p,
         Some((r1, r2, cc, p_out)) => {
-            let wk = Windkessel {
-                enabled: true,
-                z_art: r1,
-                r_vb: r2,
-                c_wk: cc,
-            };
-            let row = wk.z_row(bdf, &s.hist, p_out, 0.0);
+            let row = z_row(r1, r2, cc, p_out, bdf, s);
             (row.rhs - row.c_out * p) / row.c_z
         }
     }
