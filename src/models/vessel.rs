@@ -526,6 +526,12 @@ impl Model for VesselModel {
     fn state_from_fields(&self, fields: StateFields) -> Result<ModelState, String> {
         let s: VesselState = serde_json::from_value(serde_json::Value::Object(fields))
             .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
+        if s.params.linear_wall.is_some() {
+            // a network segment's wall, not a parameter of the vessel FMU
+            return Err(
+                "FMU state holds a linear-elastic wall, which this FMU does not have".into(),
+            );
+        }
         if let Some(v) = &s.vessel {
             check_state(&s.params, v)?;
         }
@@ -596,6 +602,24 @@ pub fn check_state(params: &Params, s: &State) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_state_with_a_network_segments_wall_is_refused() {
+        let m = VesselModel::default();
+        let mut state = m.save();
+        let fields = m.state_fields(state.as_ref()).unwrap();
+        assert!(m.state_from_fields(fields).is_ok());
+        let s = state.downcast_mut::<VesselState>().unwrap();
+        s.params.linear_wall = Some(crate::params::LinearWallParams {
+            young: 1e7,
+            h0: 0.01,
+            r_proximal: 0.1,
+            r_distal: 0.1,
+        });
+        let fields = m.state_fields(state.as_ref()).unwrap();
+        let e = m.state_from_fields(fields).err().unwrap();
+        assert!(e.contains("linear-elastic wall"), "{e}");
+    }
 
     #[test]
     fn a_state_must_fit_its_vessel() {
