@@ -167,3 +167,60 @@ network:
         );
     }
 }
+
+/// The pressure at the middle of a 50 cm linear-elastic tube (c = 5.5 m/s) after a
+/// 10 ms pulse of 2 mmHg at its pressure inlet, its outlet a reflection coefficient
+/// `rt`: the incident pulse's peak there, and the peak of what returns from the outlet.
+fn incident_and_reflected(rt: f64) -> (f64, f64) {
+    let text = format!(
+        "network:\n  - label: tube\n    sn: 1\n    tn: 2\n    L: 0.5\n    R0: 0.005\n    E: 4.0e5\n    h0: 0.0005\n    M: 200\n    inlet: P\n    Rt: {rt}\n"
+    );
+    let dt = 2.5e-5;
+    let mut engine = Engine::new(Network::parse(&text).unwrap(), &Params::default(), dt).unwrap();
+    let p0 = 80.0 * MMHG;
+    engine.at_rest(p0).unwrap();
+    let (width, dp) = (0.01, 2.0 * MMHG);
+    let pulse = |t: f64| {
+        if t < width {
+            p0 + dp * (std::f64::consts::PI * t / width).sin().powi(2)
+        } else {
+            p0
+        }
+    };
+    // c = √(β √(A/A0)/(2ρ)) at 80 mmHg (tests/linear_wall.rs): 5.49 m/s; the middle is
+    // reached at 46 ms, the outlet's reflection returns there at 137 ms, and the inlet's
+    // (a pressure end) only after 182 ms
+    let (mut incident, mut reflected) = (0.0f64, 0.0f64);
+    for k in 0..6400 {
+        let t_end = (k + 1) as f64 * dt;
+        engine.step(&|_| pulse(t_end)).unwrap();
+        let mid = engine.vessel(0).state().p[100] - p0;
+        if t_end < 0.09 {
+            incident = incident.max(mid.abs());
+        } else {
+            reflected = if mid.abs() > reflected.abs() {
+                mid
+            } else {
+                reflected
+            };
+        }
+    }
+    (incident, reflected)
+}
+
+#[test]
+fn a_reflection_coefficient_of_0_absorbs_and_of_1_reflects() {
+    let (i0, r0) = incident_and_reflected(0.0);
+    let (i1, r1) = incident_and_reflected(1.0);
+    let (ih, rh) = incident_and_reflected(0.5);
+    // what returns, relative to what passed, is the coefficient times the friction's
+    // attenuation over the 50 cm more it travelled (measured: 0.0026, 0.880, 0.445)
+    assert!((r0 / i0).abs() < 0.01, "Rt = 0: {r0} of {i0}");
+    let attenuation = r1 / i1;
+    assert!((0.85..1.0).contains(&attenuation), "Rt = 1: {r1} of {i1}");
+    let half = rh / ih / attenuation;
+    assert!(
+        (half - 0.5).abs() < 0.02,
+        "Rt = 0.5: {rh} of {ih}, {half} once attenuated"
+    );
+}

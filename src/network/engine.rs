@@ -27,6 +27,9 @@ pub struct Engine {
     p: BTreeMap<u32, f64>,
     /// The capacitors of the Windkessel outlets, by node.
     capacitors: BTreeMap<u32, TerminalState>,
+    /// The reflecting outlets' resistance (infinite for Rt = 1) and reference pressure,
+    /// by node (set at rest).
+    reflections: BTreeMap<u32, (f64, f64)>,
     dt: f64,
     dt_prev: Option<f64>,
     time: f64,
@@ -53,7 +56,7 @@ fn windkessel(t: &Terminal) -> Option<(f64, Option<f64>, f64, f64)> {
 
 impl Engine {
     /// The engine of `net` with internal steps of `dt` (each segment's dt_max), the
-    /// numerics of `base`. Reflections and myogenic beds are not stepped yet.
+    /// numerics of `base`. Myogenic beds are not stepped yet.
     pub fn new(net: Network, base: &Params, dt: f64) -> Result<Engine, String> {
         let mut base = *base;
         base.numerics.dt_max = dt;
@@ -68,7 +71,7 @@ impl Engine {
             .collect::<Result<Vec<_>, _>>()?;
         for (n, node) in &net.nodes {
             if let Node::End { terminal, .. } = node {
-                if matches!(terminal, Terminal::Reflection { .. } | Terminal::Bed { .. }) {
+                if matches!(terminal, Terminal::Bed { .. }) {
                     return Err(format!(
                         "node {n}: {terminal:?} outlets are not stepped by the engine yet"
                     ));
@@ -81,6 +84,7 @@ impl Engine {
             vessels,
             p,
             capacitors: BTreeMap::new(),
+            reflections: BTreeMap::new(),
             dt,
             dt_prev: None,
             time: 0.0,
@@ -114,6 +118,28 @@ impl Engine {
                 (*n, TerminalState { hist })
             })
             .collect();
+        // a reflection coefficient Rt at an outlet: the incident and reflected waves of
+        // small amplitude, p = p_f + p_b and q = (p_f − p_b)/Z0 with p_b = Rt p_f, make it a
+        // resistance Z0 (1 + Rt)/(1 − Rt) to the rest pressure; Z0 = ρc/A = √(ρ/(A C)) of
+        // the outlet node at rest
+        self.reflections.clear();
+        for (n, node) in &self.net.nodes {
+            if let Node::End {
+                segment,
+                terminal: Terminal::Reflection { rt },
+            } = node
+            {
+                let st = self.vessels[*segment].state();
+                let j = st.a.len() - 1;
+                let z0 = (self.net.rho / Unit::Density.si_per_cgs() / (st.a[j] * st.c[j])).sqrt();
+                let r = if *rt >= 1.0 {
+                    f64::INFINITY
+                } else {
+                    z0 * (1.0 + rt) / (1.0 - rt)
+                };
+                self.reflections.insert(*n, (r, p0));
+            }
+        }
         self.dt_prev = None;
         self.time = 0.0;
         Ok(())
@@ -300,11 +326,15 @@ impl Engine {
                     segment: k,
                     terminal,
                 } => {
-                    let (r1, r2, cc, p_out) = windkessel(terminal).expect("checked in new");
-                    let c = &self.capacitors[&n];
-                    let t = match r2 {
-                        None => terminals::windkessel2(r1, cc, p_out, &bdf, c),
-                        Some(r2) => terminals::windkessel3(r1, r2, cc, p_out, &bdf, c),
+                    let t = match (windkessel(terminal), self.reflections.get(&n)) {
+                        (Some((r1, None, cc, p_out)), _) => {
+                            terminals::windkessel2(r1, cc, p_out, &bdf, &self.capacitors[&n])
+                        }
+                        (Some((r1, Some(r2), cc, p_out)), _) => {
+                            terminals::windkessel3(r1, r2, cc, p_out, &bdf, &self.capacitors[&n])
+                        }
+                        (None, Some(&(r, p_ref))) => terminals::resistance(r, p_ref),
+                        (None, None) => unreachable!("an outlet is a Windkessel or a reflection"),
                     };
                     // q_out of the vessel = the terminal's flow y p + g
                     let ([_, [y10, y11]], g) = (r[*k].y, r[*k].g);

@@ -19,6 +19,14 @@ pub struct TerminalResponse {
     pub g: f64,
 }
 
+/// A resistance `r` to the pressure `p_ref` (infinite: no flow), q = (p − p_ref)/r.
+pub fn resistance(r: f64, p_ref: f64) -> TerminalResponse {
+    TerminalResponse {
+        y: 1.0 / r,
+        g: -p_ref / r,
+    }
+}
+
 /// Two-element Windkessel, R1 in parallel with Cc, from the node to `p_out`:
 /// q = (p − p_out)/R1 + Cc dp/dt, the capacitor at the node itself.
 pub fn windkessel2(r1: f64, cc: f64, p_out: f64, bdf: &Bdf, s: &TerminalState) -> TerminalResponse {
