@@ -69,6 +69,11 @@ impl Unit {
         Unit::PerForceTime,
     ];
 
+    /// The internal (CGS) value of the SI value `si`.
+    pub fn from_si(self, si: f64) -> f64 {
+        si / self.si_per_cgs()
+    }
+
     /// Factor taking the internal CGS value to SI.
     pub fn si_per_cgs(self) -> f64 {
         match self {

@@ -224,3 +224,45 @@ fn a_reflection_coefficient_of_0_absorbs_and_of_1_reflects() {
         "Rt = 0.5: {rh} of {ih}, {half} once attenuated"
     );
 }
+
+#[test]
+fn a_failed_step_leaves_every_vessel_as_before_it() {
+    // a stiff segment, then a very soft one whose lumen closes at about −2.6 Pa: both ends
+    // at −40 mmHg are carried by the first and collapse the second, after the first has
+    // stepped
+    let text = "\
+network:
+  - label: stiff
+    sn: 1
+    tn: 2
+    L: 0.05
+    R0: 0.001
+    E: 1.6e6
+    h0: 0.0002
+    M: 10
+    inlet: P
+  - label: soft
+    sn: 2
+    tn: 3
+    L: 0.05
+    R0: 0.005
+    E: 1.0e3
+    h0: 0.00001
+    M: 10
+    R1: 1e9
+    Cc: 1e-12
+";
+    let mut engine = Engine::new(with_pressure_outlet(text), &Params::default(), 1e-3).unwrap();
+    engine.at_rest(0.0).unwrap();
+    engine.step(&|_| 0.0).unwrap();
+    let before: Vec<_> = (0..2).map(|k| engine.vessel(k).state().clone()).collect();
+    let (t, p2) = (engine.time(), engine.pressure(2));
+    let e = engine.step(&|_| -40.0 * MMHG).unwrap_err();
+    assert!(e.starts_with("soft"), "{e}");
+    for (k, s) in before.iter().enumerate() {
+        assert_eq!(engine.vessel(k).state(), s, "segment {k}");
+    }
+    assert_eq!((engine.time(), engine.pressure(2)), (t, p2));
+    // and the engine goes on from there
+    engine.step(&|_| 0.0).unwrap();
+}

@@ -13,9 +13,9 @@
 
 use super::instance::{Instance, Phase};
 use super::logger::{Logger, Sink};
+use super::model::Kind;
 use super::status::{Api, Status, ERROR, OK};
 use super::{c_str, guarded, null_argument, resources, slice, slice_mut};
-use crate::variables::Kind;
 use fmi_sys::fmi3::*;
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};

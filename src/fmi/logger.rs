@@ -3,10 +3,30 @@
 
 use super::status::Status;
 pub use super::status::{DISCARD, ERROR, FATAL, OK, WARNING};
-use crate::model_description::LOG_CATEGORIES;
 use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
 use fmi_sys::fmi3::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 use std::ffi::CString;
+
+/// Log categories declared in both model descriptions and honoured by
+/// `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
+pub const LOG_CATEGORIES: [(&str, &str); 7] = [
+    (
+        "logEvents",
+        "Initialisation, steps, resets and state changes",
+    ),
+    (
+        "logStepStatistics",
+        "Internal steps of each fmi2DoStep with a tolerance (error-controlled steps)",
+    ),
+    ("logStatusWarning", "Calls returning fmi2Warning"),
+    (
+        "logStatusDiscard",
+        "Steps returning fmi2Discard (the master may retry smaller)",
+    ),
+    ("logStatusError", "Calls returning fmi2Error"),
+    ("logStatusFatal", "Calls returning fmi2Fatal"),
+    ("logAll", "Everything"),
+];
 
 /// Where messages go: the callback of the API the instance was created through.
 #[derive(Clone, Copy)]

@@ -9,9 +9,32 @@ use super::logger::Logger;
 use super::status::Api;
 use crate::bounds::{short, Range};
 use crate::units::Unit;
-use crate::variables::Kind;
 use std::any::Any;
 use std::sync::Arc;
+
+/// FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    /// FMI 3.0 only (the vessel's structural parameter `n_nodes`).
+    UInt64,
+}
+
+impl Kind {
+    /// The standard's name of the value type in `api`.
+    pub fn name(self, api: Api) -> &'static str {
+        match (api, self) {
+            (Api::Fmi2, Kind::Real) => "Real",
+            (Api::Fmi2, Kind::Integer) => "Integer",
+            (Api::Fmi3, Kind::Real) => "Float64",
+            (Api::Fmi3, Kind::Integer) => "Int32",
+            (_, Kind::Boolean) => "Boolean",
+            (_, Kind::UInt64) => "UInt64",
+        }
+    }
+}
 
 /// What a variable is to the master (FMI 3.0 section 2.4.7.4; FMI 2.0 has no
 /// structural parameter and no independent variable in its list, and calls the former
@@ -221,6 +244,29 @@ pub type ModelState = Box<dyn Any>;
 /// JSON object of a model's FMU state (the serialized FMU state merges it with the
 /// instance's part).
 pub type StateFields = serde_json::Map<String, serde_json::Value>;
+
+/// A model's saved state as its own type `T`, or why it is not one (a state of another
+/// model).
+pub fn downcast<'a, T: 'static>(state: &'a dyn Any, model: &str) -> Result<&'a T, String> {
+    state
+        .downcast_ref::<T>()
+        .ok_or_else(|| format!("the FMU state is not a {model} state"))
+}
+
+/// The JSON fields of a model's state (a struct).
+pub fn to_fields<T: serde::Serialize>(state: &T) -> Result<StateFields, String> {
+    match serde_json::to_value(state) {
+        Ok(serde_json::Value::Object(m)) => Ok(m),
+        Ok(_) => Err("the FMU state does not serialize to fields".into()),
+        Err(e) => Err(format!("the FMU state does not serialize: {e}")),
+    }
+}
+
+/// A model's state read back from its JSON fields.
+pub fn from_fields<T: serde::de::DeserializeOwned>(fields: StateFields) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::Object(fields))
+        .map_err(|e| format!("FMU state payload unreadable: {e}"))
+}
 
 /// What the FMI layer asks of a model. Values cross in internal units: the layer
 /// converts to and from SI with each variable's unit, checks types, ranges,

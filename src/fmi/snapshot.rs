@@ -12,7 +12,7 @@
 //! (version 1 states lack them; read with defaults they would be empty).
 
 use super::instance::{Snapshot, Times};
-use super::model::Model;
+use super::model::{Model, StateFields};
 use serde::{Deserialize, Serialize};
 
 const MAGIC: &[u8; 8] = b"SRVFMUST";
@@ -33,17 +33,25 @@ struct Envelope<S> {
     snapshot: S,
 }
 
+/// The snapshot in the payload: the instance's fields and the model's, in one object
+/// (the model's own type refuses fields it does not know).
+#[derive(Serialize, Deserialize)]
+struct Fields {
+    #[serde(flatten)]
+    times: Times,
+    #[serde(flatten)]
+    model: StateFields,
+}
+
 /// The bytes of `s`, a snapshot of `model`, stamped with `token` (the writing
 /// interface's GUID or token).
 pub fn serialize(s: &Snapshot, model: &dyn Model, token: &str) -> Result<Vec<u8>, String> {
-    let mut fields = model.state_fields(s.model.as_ref())?;
-    match serde_json::to_value(s.times) {
-        Ok(serde_json::Value::Object(times)) => fields.extend(times),
-        _ => return Err("the instance's state does not serialize".into()),
-    }
     let envelope = Envelope {
         guid: token.to_string(),
-        snapshot: fields,
+        snapshot: Fields {
+            times: s.times,
+            model: model.state_fields(s.model.as_ref())?,
+        },
     };
     let payload = serde_json::to_vec(&envelope).map_err(|e| e.to_string())?;
     let mut out = Vec::with_capacity(HEADER + payload.len() + 8);
@@ -79,24 +87,18 @@ pub fn deserialize(bytes: &[u8], model: &dyn Model, token: &str) -> Result<Snaps
     if sum != fnv64(payload) {
         return Err("FMU state checksum mismatch (corrupted bytes)".into());
     }
-    let envelope: Envelope<serde_json::Map<String, serde_json::Value>> =
-        serde_json::from_slice(payload)
-            .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
+    let envelope: Envelope<Fields> = serde_json::from_slice(payload)
+        .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
     if envelope.guid != token {
         return Err(format!(
             "FMU state was saved by another build of this FMU (GUID {}, this binary is {token})",
             envelope.guid
         ));
     }
-    let mut fields = envelope.snapshot;
-    let mut times = serde_json::Map::new();
-    for key in ["phase", "start_time", "stop_time", "tolerance"] {
-        if let Some(v) = fields.remove(key) {
-            times.insert(key.to_string(), v);
-        }
-    }
-    let times: Times = serde_json::from_value(serde_json::Value::Object(times))
-        .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
+    let Fields {
+        times,
+        model: fields,
+    } = envelope.snapshot;
     let model = model.state_from_fields(fields)?;
     Ok(Snapshot { times, model })
 }

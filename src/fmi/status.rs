@@ -1,8 +1,6 @@
 //! What the two C layers share about a call's outcome: a version-neutral status, mapped
 //! to `fmi2Status` or `fmi3Status` at each layer, and which API an instance serves (for
-//! the function names in logged reasons, the value-type names and the instantiation token).
-
-use crate::variables::Kind;
+//! the function names in logged reasons).
 
 /// The outcome of a call (FMI 2.0 section 2.1.3, FMI 3.0 section 2.2.3: the same five).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,18 +63,6 @@ impl Api {
         match self {
             Api::Fmi2 => self.call("SetupExperiment"),
             Api::Fmi3 => self.call("EnterInitializationMode"),
-        }
-    }
-
-    /// The standard's name of a value type.
-    pub fn type_name(self, kind: Kind) -> &'static str {
-        match (self, kind) {
-            (Api::Fmi2, Kind::Real) => "Real",
-            (Api::Fmi2, Kind::Integer) => "Integer",
-            (Api::Fmi3, Kind::Real) => "Float64",
-            (Api::Fmi3, Kind::Integer) => "Int32",
-            (_, Kind::Boolean) => "Boolean",
-            (_, Kind::UInt64) => "UInt64",
         }
     }
 }

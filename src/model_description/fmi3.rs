@@ -28,7 +28,7 @@ fn variable(w: &mut W, v: &Var) {
             .filter(|(k, _)| !["unit", "displayUnit"].contains(k)),
     );
     let attrs: Vec<(&str, &str)> = attrs.iter().map(|(k, x)| (*k, x.as_str())).collect();
-    let element = Api::Fmi3.type_name(v.kind);
+    let element = v.kind.name(Api::Fmi3);
     match v.dimension {
         None => empty(w, element, &attrs),
         Some(dim) => {

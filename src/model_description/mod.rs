@@ -2,10 +2,11 @@
 //! identity and variables (quick-xml). The GUID is a hash of the rest of the document,
 //! so any interface change changes it.
 
+use crate::fmi::logger::LOG_CATEGORIES;
+use crate::fmi::model::Kind;
 use crate::fmi::model::{Causality, Description, Identity, Interface, Var};
 use crate::fmi::status::Api;
 use crate::units::Unit;
-use crate::variables::Kind;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
@@ -21,25 +22,6 @@ pub fn interface(identity: Identity, vars: Vec<Var>) -> Interface {
         vars,
     }
 }
-/// Log categories declared and honoured by `fmi2SetDebugLogging`.
-pub const LOG_CATEGORIES: [(&str, &str); 7] = [
-    (
-        "logEvents",
-        "Initialisation, steps, resets and state changes",
-    ),
-    (
-        "logStepStatistics",
-        "Internal steps of each fmi2DoStep with a tolerance (error-controlled steps)",
-    ),
-    ("logStatusWarning", "Calls returning fmi2Warning"),
-    (
-        "logStatusDiscard",
-        "Steps returning fmi2Discard (the master may retry smaller)",
-    ),
-    ("logStatusError", "Calls returning fmi2Error"),
-    ("logStatusFatal", "Calls returning fmi2Fatal"),
-    ("logAll", "Everything"),
-];
 const GUID_PLACEHOLDER: &str = "@GUID@";
 
 /// Shortest text that parses back to exactly `v` (xs:double).
@@ -193,7 +175,7 @@ fn scalar_variable(w: &mut W, v: &Var) {
     start(w, "ScalarVariable", &attrs);
     let typed = type_attributes(v, &start_text(v));
     let type_attrs: Vec<(&str, &str)> = typed.iter().map(|(k, x)| (*k, x.as_str())).collect();
-    empty(w, Api::Fmi2.type_name(v.kind), &type_attrs);
+    empty(w, v.kind.name(Api::Fmi2), &type_attrs);
     end(w, "ScalarVariable");
 }
 

@@ -5,11 +5,13 @@
 
 use crate::bounds::{short as num, ParamError, Range};
 use crate::fmi::logger::Logger;
-use crate::fmi::model::{Causality, Identity, Interface, Model, ModelState, StateFields, Var};
+use crate::fmi::model::{
+    self, Causality, Identity, Interface, Model, ModelState, StateFields, Var,
+};
 use crate::fmi::status::Api;
 use crate::model_description;
 use crate::params::{Params, ToneMode};
-use crate::variables::fmi3::{self as extras, NODE_ARRAYS};
+use crate::variables::fmi3::{self as extras, NODE_ARRAYS, STRUCTURAL};
 use crate::variables::{self, Kind, Role, Variable, TABLE};
 use crate::vessel::{Inputs, State, Vessel, VesselError};
 use serde::{Deserialize, Serialize};
@@ -20,10 +22,6 @@ use std::sync::OnceLock;
 /// Below this mean attached fraction the initial state is reported as tone-less (the
 /// physiological steady n_AMp is ≥ 0.28 over 10-140 mmHg, model-card-active §7a).
 const TONELESS_N_AMP: f64 = 1e-3;
-
-/// Structural parameters: they set the arrays' size, so FMI 3.0 lets them change only
-/// before initialisation (Instantiated, Configuration Mode).
-const STRUCTURAL: &str = "n_elements";
 
 /// The model's own index of a variable ([`Var::key`]).
 enum Key {
@@ -43,33 +41,11 @@ fn key(v: &Var) -> Key {
     }
 }
 
-/// The descriptor of table variable `vr` (both interfaces).
-pub fn descriptor(vr: u32, v: &Variable) -> Var {
-    Var {
-        vr,
-        name: v.name.to_string(),
-        kind: v.kind,
-        unit: v.unit,
-        description: v.description.to_string(),
-        causality: match v.role {
-            Role::Parameter { .. } if v.name == STRUCTURAL => Causality::StructuralParameter,
-            Role::Parameter { .. } => Causality::Parameter,
-            Role::Input { .. } => Causality::Input,
-            Role::Output { .. } => Causality::Output,
-        },
-        range: v.range,
-        start: v.start(),
-        dimension: None,
-        fmi3_only: false,
-        key: vr as usize,
-    }
-}
-
 fn build_variables() -> Vec<Var> {
     let mut vars: Vec<Var> = TABLE
         .iter()
         .enumerate()
-        .map(|(i, v)| descriptor(i as u32, v))
+        .map(|(i, v)| v.descriptor(i as u32))
         .collect();
     let n = TABLE.len();
     let fmi3 = |vr, name: &str, kind, unit, description: &str, causality, key| Var {
@@ -220,8 +196,15 @@ fn param_error_text(e: &ParamError) -> String {
     }
 }
 
-/// A parameter's setter in the variable table.
-type ParamSetter = fn(&mut Params, f64);
+/// A parameter written by one call to `set`.
+struct Changed<'a> {
+    /// The variable the master wrote, and the value it gave it (internal units).
+    var: &'a Var,
+    given: f64,
+    /// The table's setter and the parameter's value (n_nodes sets n_elements − 1).
+    set: fn(&mut Params, f64),
+    value: f64,
+}
 
 /// The vessel's part of an FMU state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -265,12 +248,12 @@ impl VesselModel {
 
     /// The parameter writes of a refused combination that are invalid on their own (or
     /// all of them when only their combination is), named with their values.
-    fn culprits(&self, changed: &[(&Var, ParamSetter, f64)]) -> String {
+    fn culprits(&self, changed: &[Changed]) -> String {
         let alone: Vec<_> = changed
             .iter()
-            .filter(|(_, set, cgs)| {
+            .filter(|c| {
                 let mut p = self.params;
-                set(&mut p, *cgs);
+                (c.set)(&mut p, c.value);
                 p.validate().is_err()
             })
             .collect();
@@ -281,7 +264,7 @@ impl VesselModel {
         };
         culprits
             .iter()
-            .map(|(v, _, cgs)| format!("`{}` = {}", v.name, v.si_text(*cgs)))
+            .map(|c| format!("`{}` = {}", c.var.name, c.var.si_text(c.given)))
             .collect::<Vec<_>>()
             .join(", ")
     }
@@ -352,22 +335,21 @@ impl Model for VesselModel {
                     self.built_vessel().state(),
                     &self.params,
                 )),
-                Key::Time => out.push(self.time().unwrap_or(0.0)),
+                Key::Time => unreachable!("the layer answers for time"),
             }
         }
     }
 
     fn set(&mut self, writes: &[(&Var, f64)], stepping: bool) -> Result<(), String> {
         let (mut params, mut inputs) = (self.params, self.inputs);
-        // parameters set by this call: (variable, setter, internal value)
-        let mut changed: Vec<(&Var, ParamSetter, f64)> = Vec::new();
-        for &(v, cgs) in writes {
+        let mut changed: Vec<Changed> = Vec::new();
+        for &(v, given) in writes {
             let (t, cgs) = match key(v) {
-                Key::Table(t) => (t, cgs),
+                Key::Table(t) => (t, given),
                 // n_nodes sets n_elements = n_nodes - 1
                 Key::NNodes => (
                     variables::by_name(STRUCTURAL).expect("n_elements").1,
-                    cgs - 1.0,
+                    given - 1.0,
                 ),
                 Key::Array(_) | Key::Time => {
                     unreachable!("the layer refuses to set outputs and time")
@@ -376,7 +358,12 @@ impl Model for VesselModel {
             match t.role {
                 Role::Parameter { set, .. } => {
                     set(&mut params, cgs);
-                    changed.push((v, set, cgs));
+                    changed.push(Changed {
+                        var: v,
+                        given,
+                        set,
+                        value: cgs,
+                    });
                 }
                 Role::Input { set, .. } => set(&mut inputs, cgs),
                 Role::Output { .. } => unreachable!("the layer refuses to set outputs"),
@@ -492,9 +479,7 @@ impl Model for VesselModel {
     }
 
     fn restore(&mut self, state: &dyn Any) -> Result<(), String> {
-        let s = state
-            .downcast_ref::<VesselState>()
-            .ok_or("the FMU state is not a SelfRegulatedVessel state")?;
+        let s: &VesselState = model::downcast(state, "SelfRegulatedVessel")?;
         s.params.validate().map_err(|e| e.to_string())?;
         let vessel = match &s.vessel {
             None => None,
@@ -513,19 +498,14 @@ impl Model for VesselModel {
     }
 
     fn state_fields(&self, state: &dyn Any) -> Result<StateFields, String> {
-        let s = state
-            .downcast_ref::<VesselState>()
-            .ok_or("the FMU state is not a SelfRegulatedVessel state")?;
-        match serde_json::to_value(s) {
-            Ok(serde_json::Value::Object(m)) => Ok(m),
-            Ok(_) => Err("the vessel state is not a JSON object".into()),
-            Err(e) => Err(e.to_string()),
-        }
+        model::to_fields(model::downcast::<VesselState>(
+            state,
+            "SelfRegulatedVessel",
+        )?)
     }
 
     fn state_from_fields(&self, fields: StateFields) -> Result<ModelState, String> {
-        let s: VesselState = serde_json::from_value(serde_json::Value::Object(fields))
-            .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
+        let s: VesselState = model::from_fields(fields)?;
         if s.params.linear_wall.is_some() {
             // a network segment's wall, not a parameter of the vessel FMU
             return Err(

@@ -7,12 +7,14 @@
 use crate::bounds::{short as num, Range};
 use crate::fluid::Bdf;
 use crate::fmi::logger::Logger;
-use crate::fmi::model::{Causality, Identity, Interface, Model, ModelState, StateFields, Var};
+use crate::fmi::model::Kind;
+use crate::fmi::model::{
+    self, Causality, Identity, Interface, Model, ModelState, StateFields, Var,
+};
 use crate::fmi::status::Api;
 use crate::model_description;
 use crate::params::{Numerics, Windkessel};
 use crate::units::{Unit, MMHG};
-use crate::variables::Kind;
 use crate::vessel::{Inputs, MAX_SUBSTEPS};
 use crate::windkessel::WkHistory;
 use serde::{Deserialize, Serialize};
@@ -286,12 +288,6 @@ fn bdf_step(p: &WkParams, s: &mut WkSolution, end: &WkInputs, dt: f64) {
     s.time += dt;
 }
 
-fn downcast(state: &dyn Any) -> Result<&WkState, String> {
-    state
-        .downcast_ref::<WkState>()
-        .ok_or_else(|| "the FMU state is not a Windkessel3 state".into())
-}
-
 impl Model for WindkesselModel {
     fn interface(&self) -> Arc<Interface> {
         interface().clone()
@@ -415,7 +411,7 @@ impl Model for WindkesselModel {
     }
 
     fn restore(&mut self, state: &dyn Any) -> Result<(), String> {
-        let s = downcast(state)?;
+        let s: &WkState = model::downcast(state, "Windkessel3")?;
         self.params = s.params;
         self.inputs = s.inputs;
         self.rates = s.rates;
@@ -424,15 +420,11 @@ impl Model for WindkesselModel {
     }
 
     fn state_fields(&self, state: &dyn Any) -> Result<StateFields, String> {
-        match serde_json::to_value(downcast(state)?) {
-            Ok(serde_json::Value::Object(m)) => Ok(m),
-            _ => Err("the Windkessel state does not serialize".into()),
-        }
+        model::to_fields(model::downcast::<WkState>(state, "Windkessel3")?)
     }
 
     fn state_from_fields(&self, fields: StateFields) -> Result<ModelState, String> {
-        let s: WkState = serde_json::from_value(serde_json::Value::Object(fields))
-            .map_err(|e| format!("FMU state payload unreadable: {e}"))?;
+        let s: WkState = model::from_fields(fields)?;
         let finite = [
             s.params.z_art,
             s.params.r_vb,

@@ -35,21 +35,19 @@ pub struct Engine {
     time: f64,
 }
 
-/// Internal (CGS) value of an SI value in `unit`.
-fn cgs(si: f64, unit: Unit) -> f64 {
-    si / unit.si_per_cgs()
-}
-
 /// A Windkessel outlet's elements in CGS: (R1, R2 or None for two elements, Cc, p_out).
 fn windkessel(t: &Terminal) -> Option<(f64, Option<f64>, f64, f64)> {
     let (r, c, p) = (Unit::Resistance, Unit::Compliance, Unit::Pressure);
     match *t {
         Terminal::Windkessel2 { r1, cc, p_out } => {
-            Some((cgs(r1, r), None, cgs(cc, c), cgs(p_out, p)))
+            Some((r.from_si(r1), None, c.from_si(cc), p.from_si(p_out)))
         }
-        Terminal::Windkessel3 { r1, r2, cc, p_out } => {
-            Some((cgs(r1, r), Some(cgs(r2, r)), cgs(cc, c), cgs(p_out, p)))
-        }
+        Terminal::Windkessel3 { r1, r2, cc, p_out } => Some((
+            r.from_si(r1),
+            Some(r.from_si(r2)),
+            c.from_si(cc),
+            p.from_si(p_out),
+        )),
         _ => None,
     }
 }
@@ -131,7 +129,7 @@ impl Engine {
             {
                 let st = self.vessels[*segment].state();
                 let j = st.a.len() - 1;
-                let z0 = (self.net.rho / Unit::Density.si_per_cgs() / (st.a[j] * st.c[j])).sqrt();
+                let z0 = (Unit::Density.from_si(self.net.rho) / (st.a[j] * st.c[j])).sqrt();
                 let r = if *rt >= 1.0 {
                     f64::INFINITY
                 } else {
@@ -171,7 +169,6 @@ impl Engine {
         self.join_convection();
         let responses = self.responses()?;
         let p_new = self.node_pressures(&responses, given)?;
-        let backup = self.vessels.clone();
         for (k, s) in self.net.segments.iter().enumerate() {
             let (a, b) = (self.p[&s.from], self.p[&s.to]);
             let (a1, b1) = (p_new[&s.from], p_new[&s.to]);
@@ -188,7 +185,8 @@ impl Engine {
                 ..Inputs::default()
             };
             if let Err(e) = self.vessels[k].step(dt, &start, &rate) {
-                self.vessels = backup;
+                // the failed vessel kept its state; the ones before take their steps back
+                self.vessels[..k].iter_mut().for_each(Vessel::undo_step);
                 return Err(format!("{} at t = {} s: {e}", s.label, self.time));
             }
         }

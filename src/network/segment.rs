@@ -7,11 +7,6 @@ use crate::params::{LinearWallParams, Params};
 use crate::units::Unit;
 use crate::viscosity::ViscosityLaw;
 
-/// Internal (CGS) value of an SI value in `unit`.
-fn cgs(si: f64, unit: Unit) -> f64 {
-    si / unit.si_per_cgs()
-}
-
 impl Segment {
     /// The vessel's parameters of this segment in `network`, from `base` (numerics such
     /// as dt_max): a passive vessel with the linear-elastic wall. An HGO segment takes
@@ -27,16 +22,16 @@ impl Segment {
         p.active = false;
         p.windkessel.enabled = false;
         p.n_parallel = 1.0;
-        p.geometry.length = cgs(self.length, Unit::Length);
+        p.geometry.length = Unit::Length.from_si(self.length);
         p.numerics.n_elements = self.elements;
-        p.blood.rho = cgs(network.rho, Unit::Density);
-        p.blood.mu = cgs(network.mu, Unit::Viscosity);
+        p.blood.rho = Unit::Density.from_si(network.rho);
+        p.blood.mu = Unit::Viscosity.from_si(network.mu);
         p.blood.viscosity_law = ViscosityLaw::Constant;
         p.linear_wall = Some(LinearWallParams {
-            young: cgs(young, Unit::Pressure),
-            h0: cgs(h0, Unit::Length),
-            r_proximal: cgs(self.r_proximal, Unit::Length),
-            r_distal: cgs(self.r_distal, Unit::Length),
+            young: Unit::Pressure.from_si(young),
+            h0: Unit::Length.from_si(h0),
+            r_proximal: Unit::Length.from_si(self.r_proximal),
+            r_distal: Unit::Length.from_si(self.r_distal),
         });
         p.validate()
             .map_err(|e| format!("{} (line {}): {e}", self.label, self.line))?;

@@ -18,6 +18,15 @@ pub struct NodeArray {
 }
 
 pub const TIME: &str = "time";
+
+/// The table's structural parameter: it sets the arrays' size (n_nodes = n_elements + 1),
+/// so FMI 3.0 lets it change only before initialisation (Instantiated, Configuration
+/// Mode).
+pub const STRUCTURAL: &str = "n_elements";
+
+pub fn is_structural(name: &str) -> bool {
+    name == STRUCTURAL
+}
 pub const N_NODES: &str = "n_nodes";
 pub const N_NODES_DESCRIPTION: &str =
     "Number of nodes along the vessel, n_elements + 1: the length of the per-node arrays";

@@ -8,23 +8,14 @@ pub mod fmi3;
 
 use crate::bounds::Range;
 use crate::chemomech::{ChemoParams, MechSliding};
-use crate::fmi::model::Var;
+pub use crate::fmi::model::Kind;
+use crate::fmi::model::{Causality, Var};
 use crate::fmi::status::Api;
 use crate::params::{Blood, Friction, Geometry, Material, Numerics, Params, ToneMode, Windkessel};
 use crate::signalling::{Activation, SignallingParams};
 use crate::units::Unit;
 use crate::vessel::{Inputs, Outputs};
 use crate::viscosity::ViscosityLaw;
-
-/// FMI base type of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    /// FMI 3.0 only (the vessel's structural parameter `n_nodes`).
-    UInt64,
-}
 
 /// How the instance reads and writes a variable.
 #[derive(Clone, Copy)]
@@ -57,20 +48,43 @@ pub struct Variable {
 }
 
 impl Variable {
-    /// The layer's descriptor of this variable (both interfaces), where its checks and
-    /// model-description attributes live.
-    pub fn descriptor(&self) -> Var {
-        let vr = by_name(self.name).map_or(0, |(vr, _)| vr);
-        crate::models::vessel::descriptor(vr, self)
+    /// The layer's descriptor of this variable with value reference `vr` (both
+    /// interfaces), where its checks and model-description attributes live.
+    pub fn descriptor(&self, vr: u32) -> Var {
+        Var {
+            vr,
+            name: self.name.to_string(),
+            kind: self.kind,
+            unit: self.unit,
+            description: self.description.to_string(),
+            causality: match self.role {
+                Role::Parameter { .. } if fmi3::is_structural(self.name) => {
+                    Causality::StructuralParameter
+                }
+                Role::Parameter { .. } => Causality::Parameter,
+                Role::Input { .. } => Causality::Input,
+                Role::Output { .. } => Causality::Output,
+            },
+            range: self.range,
+            start: self.start(),
+            dimension: None,
+            fmi3_only: false,
+            key: vr as usize,
+        }
+    }
+
+    /// This variable's descriptor, at its value reference in the table.
+    fn as_var(&self) -> Var {
+        self.descriptor(by_name(self.name).map_or(0, |(vr, _)| vr))
     }
 
     /// The FMI 2.0 causality.
     pub fn causality(&self) -> &'static str {
-        self.descriptor().causality_name(Api::Fmi2)
+        self.as_var().causality_name(Api::Fmi2)
     }
 
     pub fn variability(&self) -> &'static str {
-        self.descriptor().variability()
+        self.as_var().variability()
     }
 
     /// SI factor (1 for unitless, Integer and Boolean variables).
@@ -80,12 +94,12 @@ impl Variable {
 
     /// The admissible range in SI (min, max), as published in modelDescription.xml.
     pub fn si_range(&self) -> Option<(f64, f64)> {
-        self.descriptor().si_range()
+        self.as_var().si_range()
     }
 
     /// Check that `value` (SI, or the integer / 0-1 value) is admissible ([`Var::admissible`]).
     pub fn admissible(&self, value: f64) -> Result<(), String> {
-        self.descriptor().admissible(value)
+        self.as_var().admissible(value)
     }
 
     /// Start value in SI, from the code's defaults (parameters, inputs); None for outputs.

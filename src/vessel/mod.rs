@@ -462,6 +462,12 @@ impl Vessel {
     /// merged into the history (`transient.rs`); after a regular short step the sub-steps
     /// first grow by at most [`MAX_STEP_RATIO`] each, so that variable-step BDF2 stays
     /// zero-stable. On error the state is left as before the call.
+    /// Take back the last successful [`Vessel::step`] (its state from before it, which the
+    /// step kept): a network undoes its vessels' steps when a later one fails.
+    pub fn undo_step(&mut self) {
+        std::mem::swap(&mut self.state, &mut self.backup);
+    }
+
     pub fn step(&mut self, h: f64, start: &Inputs, rate: &Inputs) -> Result<(), VesselError> {
         check_step(h, start, rate)?;
         self.substeps(h)?;

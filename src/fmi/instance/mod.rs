@@ -6,10 +6,9 @@
 //! two standards differ, the instance asks its [`Api`].
 
 use super::logger::{Logger, DISCARD, ERROR, OK};
-use super::model::{Causality, Interface, Model, ModelState, Var};
+use super::model::{Causality, Interface, Kind, Model, ModelState, Var};
 use super::status::{Api, Status};
 use crate::bounds::short as num;
-use crate::variables::Kind;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -299,8 +298,8 @@ impl Instance {
                 &format!(
                     "`{}` (vr {vr}) is {}, not {}",
                     v.name,
-                    self.api.type_name(v.kind),
-                    self.api.type_name(kind)
+                    v.kind.name(self.api),
+                    kind.name(self.api)
                 ),
             )),
             None => Err(self.unknown_vr(call, vr)),
@@ -467,7 +466,7 @@ impl Instance {
                     &format!(
                         "`{}` (vr {vr}) is {}, not {type_name}",
                         v.name,
-                        self.api.type_name(v.kind)
+                        v.kind.name(self.api)
                     ),
                 ),
                 None => self.unknown_vr(call, vr),
