@@ -16,6 +16,7 @@ aortic and the vena-caval pressure, behind one interface (`size`, `start`, `step
 Pressures in mmHg and flows in mL/s at this interface; SI at the FMU's.
 """
 
+import math
 import pathlib
 import sys
 
@@ -169,20 +170,49 @@ class VesselBed:
 BED_FMU = ROOT / "target" / "fmu" / "cerebral_bed.fmu"
 
 
+def _surge_data():
+    """Cassaglia et al. 2008 (data/sympathetic_cerebral.csv): the MAP rise [%] of their
+    mechanical hypertension and the cervical sympathetic activity's rise [%] with it."""
+    import csv
+    with open(ROOT / "data" / "sympathetic_cerebral.csv") as f:
+        rows = {r["quantity"]: float(r["value"]) for r in csv.DictReader(f)
+                if r["dataset"] == "cassaglia_2008" and r["condition"].startswith("mechanical")}
+    return rows["MAP change [%]"], rows["SNA change [%]"]
+
+
+SURGE_MAP_RISE, SURGE_SNA_RISE = _surge_data()
+# The whole-body rule's mean pressure: the aortic pressure through a first-order lag of
+# this time constant [s] (a choice: the nerves follow the beat-averaged pressure within
+# seconds; the data give steady levels only)
+SURGE_TAU = 2.0
+
+
+def sympathetic_activity(map_mmhg, map_rest):
+    """The sympathetic input the whole-body rule gives at mean pressure `map_mmhg` (issue
+    27 §4; docs/model-card-network.md §7i): none at or below rest (the nerves did not fire
+    in hypotension, 9 of 10 lambs), rising in proportion to the rise of MAP above rest,
+    1 at Cassaglia et al.'s surge (MAP +43 %, the activity +53 %, taken as the activity of
+    the stimulation the gains are fitted to)."""
+    return max(0.0, map_mmhg / map_rest - 1.0) / (SURGE_MAP_RISE / 100.0)
+
+
 class BedFMU:
     """The cerebral bed FMU between the aortic and the vena-caval pressure (its ports
     p_arterial and p_venous), its FMU parameters `values` (SI; Booleans as bool) set at
-    start. Its size is its file's: `size` reports the flow it carries at rest."""
+    start. Its size is its file's: `size` reports the flow it carries at rest.
+    `surge_rule`: its `sympathetic` input follows `sympathetic_activity` of the aortic
+    pressure (lagged by SURGE_TAU) against the pressure it starts at."""
 
     GENERATIONS = ["pial", "precortical", "penetrating"]
 
-    def __init__(self, fmu=BED_FMU, values=None):
+    def __init__(self, fmu=BED_FMU, values=None, surge_rule=False):
         md = read_model_description(str(fmu))
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.md, self.unzipped = md, extract(str(fmu))
         self.values = values or {}
         self.fmu = None
         self.generations = list(self.GENERATIONS)
+        self.surge_rule, self.map_rest, self.map_lagged = surge_rule, None, None
 
     def _slave(self, p_ao, p_vc):
         md = self.md
@@ -212,9 +242,14 @@ class BedFMU:
         if not active:
             raise ValueError("the bed FMU has no passive form yet")
         self.fmu, self.sizing = self._slave(p_ao, p_vc), sizing
+        self.map_rest = self.map_lagged = p_ao
 
     def step(self, t, h, start, end):
         """From t to t + h with (p_ao, p_vc) ramping from `start` to `end`."""
+        if self.surge_rule:
+            self.map_lagged += (0.5 * (start[0] + end[0]) - self.map_lagged) * (1.0 - math.exp(-h / SURGE_TAU))
+            s = sympathetic_activity(self.map_lagged, self.map_rest)
+            self.fmu.setReal([self.vr["sympathetic"]], [s])
         vr = [self.vr["p_arterial"], self.vr["p_venous"]]
         self.fmu.setReal(vr, [start[0] * MMHG, start[1] * MMHG])
         self.fmu.setRealInputDerivatives(

@@ -146,6 +146,25 @@ fn signal_map(what: &str, set: &[(String, f64)]) -> Result<String, Box<dyn Error
     })
 }
 
+/// The sympathetic signal's pathway in the bed: the cAMP one (docs/model-card-network.md
+/// §7i: the PKC drive fully on constricts the pial arteries by 7.2 % in the bed, short of
+/// the 13.1 % the cat data ask for).
+const SYMPATHETIC_PATHWAY: &str = "camp";
+
+/// Each innervated generation's `sympathetic` map (by label), from the bed FMU's parameter
+/// set of the fitted signal (`{label}.gain_sympathetic`).
+fn sympathetic_maps(set: &[(String, f64)]) -> Vec<(String, String)> {
+    set.iter()
+        .filter_map(|(n, g)| Some((n.strip_suffix(".gain_sympathetic")?, *g)))
+        .map(|(label, g)| {
+            let line = format!(
+                "    sympathetic: {{pathway: {SYMPATHETIC_PATHWAY}, gain: {g:e}}} # presets/signals/sympathetic_cat.ssv\n"
+            );
+            (label.to_string(), line)
+        })
+        .collect()
+}
+
 /// The network file of the generations `gens` (index, count, Rlf [m]) in series, the
 /// first with a pressure inlet at `p_in` [mmHg], the last closed by `outlet` (its lines);
 /// each segment with the `signals` maps (none for the sizing).
@@ -156,6 +175,7 @@ fn text(
     outlet: &str,
     header: &str,
     signals: &str,
+    sympathetic: &[(String, String)],
 ) -> String {
     let mut s = String::from(header);
     s.push_str("network:\n");
@@ -171,6 +191,9 @@ fn text(
             let _ = writeln!(s, "      {name}: {v:e}");
         }
         s.push_str(signals);
+        if let Some((_, line)) = sympathetic.iter().find(|(l, _)| l == label) {
+            s.push_str(line);
+        }
         if i == 0 {
             let _ = writeln!(
                 s,
@@ -227,6 +250,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let fit = ssv("fitted/golding_1998_rat_mca")?;
     let signals = signal_map("metabolic", &ssv("signals/metabolic_harris_2013")?)?
         + &signal_map("co2", &ssv("signals/co2_awake")?)?;
+    // the sympathetic signal acts only with nerve activity: none while sizing (at rest)
+    let sympathetic = sympathetic_maps(&ssv("signals/sympathetic_cat")?);
     // the preset's active inner diameter at REFERENCE_MMHG without flow
     let mut base = Params::default();
     for (name, v) in &fit {
@@ -268,6 +293,7 @@ fn main() -> Result<(), Box<dyn Error>> {
                 &starling(si(r1), si(r2), icp),
                 &tissue_block(),
                 &signals,
+                &[],
             );
             inflow(&t, None)
         };
@@ -299,7 +325,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     // the pial count: the flow over one pial artery's from P_AO to p_mid, in the skull
     let one = [(0, 1.0, rlf(0))];
     let held = format!("    outlet: pressure\n    Pout: {:e}\n", p_mid * MMHG * 0.1);
-    let pial = text(&fit, &one, P_AO, &held, "", &signals).replace(
+    let pial = text(&fit, &one, P_AO, &held, "", &signals, &[]).replace(
         "    M: 10\n",
         &format!("    M: 10\n    Pext: {:e}\n", icp * MMHG * 0.1),
     );
@@ -351,6 +377,7 @@ ports:
         &starling(si(r1), si(r2), icp),
         &header,
         &signals,
+        &sympathetic,
     );
     // the whole bed carries q_bed at rest
     let (q, icp_bed, po2) = inflow(&file, None)?;

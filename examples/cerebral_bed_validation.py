@@ -11,6 +11,11 @@ mechanism switched on in turn (docs/model-card-network.md §7h):
 - the CO₂ reactivity at MAP 90 (PaCO₂ 35 → 45 mmHg, %/mmHg), against the fitted 3.65;
 - resting CBF, ICP and tissue PO₂ at the loop's resting MAP.
 
+The last row adds the sympathetic signal (issue 27 §4), its input driven by the
+whole-body surge rule (examples/cerebral_bed.py `sympathetic_activity`: none at or below
+the resting MAP, rising with MAP above it): in the static curve at each MAP's activity, in
+the loop from the lagged aortic pressure.
+
 Writes target/cerebral_bed/validation.csv, validation.md and the figure
 docs/figures/cerebral_bed_static.png (the static curves with the meta-analysis's band).
 
@@ -26,18 +31,21 @@ from fmpy import extract, simulate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "examples"))
-from cerebral_bed import BED_FMU, BedFMU  # noqa: E402
+from cerebral_bed import BED_FMU, BedFMU, sympathetic_activity  # noqa: E402
 
 MMHG = 133.322
 P_VC = 0.0059 * 329.78  # the loop's vena-caval pressure at its start [mmHg]
 MAP_REST = 0.6913 * 133.338
 FALLS, RISES = (70.0, 60.0), (110.0, 130.0, 150.0)
-# the mechanisms in turn (the bed's FMU parameters); shear and sympathetic: not in the bed
+# the mechanisms in turn (the bed's FMU parameters, and whether the sympathetic input
+# follows the whole-body surge rule); shear: not in the bed
+OFF = {"sympathetic_signal": False}
 ROWS = [
-    ("myogenic", {"metabolic": False, "co2": False, "icp_compartment": False, "icp_fixed": 0.0}),
-    ("+ metabolic", {"metabolic": True, "co2": False, "icp_compartment": False, "icp_fixed": 0.0}),
-    ("+ CO2", {"metabolic": True, "co2": True, "icp_compartment": False, "icp_fixed": 0.0}),
-    ("+ ICP/veins", {"metabolic": True, "co2": True, "icp_compartment": True}),
+    ("myogenic", {**OFF, "metabolic": False, "co2": False, "icp_compartment": False, "icp_fixed": 0.0}, False),
+    ("+ metabolic", {**OFF, "metabolic": True, "co2": False, "icp_compartment": False, "icp_fixed": 0.0}, False),
+    ("+ CO2", {**OFF, "metabolic": True, "co2": True, "icp_compartment": False, "icp_fixed": 0.0}, False),
+    ("+ ICP/veins", {**OFF, "metabolic": True, "co2": True, "icp_compartment": True}, False),
+    ("+ sympathetic", {"metabolic": True, "co2": True, "icp_compartment": True}, True),
 ]
 PEOPLE = {"fall": (1.47, 0.71), "rise": (0.37, 0.38)}
 
@@ -51,8 +59,12 @@ def start(unzipped, map_mmhg, names, values=None):
     return [r[n][0] for n in names]
 
 
-def steady(unzipped, map_mmhg, values, extra=None):
-    """The bed's steady state at MAP `map_mmhg`: CBF [mL/s], ICP, tissue PO2 [mmHg]."""
+def steady(unzipped, map_mmhg, values, extra=None, rule=False):
+    """The bed's steady state at MAP `map_mmhg`: CBF [mL/s], ICP, tissue PO2 [mmHg]; with
+    `rule`, at the sympathetic activity the surge rule gives at that MAP (against the
+    loop's resting MAP)."""
+    if rule:
+        extra = {"sympathetic": sympathetic_activity(map_mmhg, MAP_REST), **(extra or {})}
     q, icp, po2 = start(unzipped, map_mmhg, ["cbf", "icp", "po2_tissue"], {**values, **(extra or {})})
     return q * 1e6, icp / MMHG, po2 / MMHG
 
@@ -69,10 +81,11 @@ def plateau(maps, cbf, q90):
     return maps[lo], maps[hi]
 
 
-def ari(values):
-    """The thigh-cuff ARI of the bed FMU in the whole-body loop (whole_body.py's protocol)."""
+def ari(values, rule=False):
+    """The thigh-cuff ARI of the bed FMU in the whole-body loop (whole_body.py's protocol),
+    and the beat means; with `rule`, the sympathetic input follows the surge rule."""
     import whole_body as wb
-    wb.BEDS["_validation"] = (lambda: BedFMU(values=values), True, None)
+    wb.BEDS["_validation"] = (lambda: BedFMU(values=values, surge_rule=rule), True, None)
     loop = wb.Loop(bed="_validation")
     t_release, h = 20.0, 1e-3
 
@@ -93,17 +106,17 @@ def main(with_ari=True):
     unzipped = extract(str(BED_FMU))
     maps = np.arange(50.0, 161.0, 5.0)
     rows, curves, cuffs = [], {}, {}
-    for name, values in ROWS:
+    for name, values, rule in ROWS:
         t0 = time.perf_counter()
-        cbf = np.array([steady(unzipped, m, values)[0] for m in maps])
+        cbf = np.array([steady(unzipped, m, values, rule=rule)[0] for m in maps])
         q90 = cbf[maps == 90.0][0]
         sens = {m: (cbf[maps == m][0] / q90 - 1.0) / ((m - 90.0) / 90.0) for m in FALLS + RISES}
         lo, hi = plateau(maps, cbf, q90)
         q35 = steady(unzipped, 90.0, values, {"p_co2_arterial": 35.0 * MMHG})[0]
         q45 = steady(unzipped, 90.0, values, {"p_co2_arterial": 45.0 * MMHG})[0]
         reactivity = 100.0 * (q45 - q35) / 10.0 / q90
-        q_rest, icp, po2 = steady(unzipped, MAP_REST, values)
-        index, bm = ari(values) if with_ari else (float("nan"), None)
+        q_rest, icp, po2 = steady(unzipped, MAP_REST, values, rule=rule)
+        index, bm = ari(values, rule) if with_ari else (float("nan"), None)
         curves[name], cuffs[name] = (maps, cbf / q90), bm
         rows.append({"mechanisms": name, **{f"s_{int(m)}": sens[m] for m in FALLS + RISES},
                      "plateau_lo": lo, "plateau_hi": hi, "ari": index, "co2_pct_per_mmHg": reactivity,
@@ -173,6 +186,18 @@ def generations_figure(unzipped):
     print("wrote", path)
 
 
+def tiecks_fit(bm, t_release=20.0, ccp=12.0, window=30.0):
+    """The ARI of the beat means `bm` and its Tiecks template's flow (relative to the
+    baseline) on the fit's 10 Hz grid (whole_body.autoregulation_index's fit)."""
+    import whole_body as wb
+    index, _ = wb.autoregulation_index(bm[:, 0], bm[:, 1], bm[:, 2], t_release, ccp, window)
+    fs = 10.0
+    tt = np.arange(t_release, t_release + window, 1 / fs)
+    p0 = wb.baseline(bm[:, 0], bm[:, 1], t_release)
+    dp = (np.interp(tt, bm[:, 0], bm[:, 1]) - p0) / (p0 - ccp)
+    return index, tt, wb.tiecks_response(dp, fs, *wb.TIECKS[index])
+
+
 def figure(curves, cuffs):
     import matplotlib
     matplotlib.use("Agg")
@@ -196,14 +221,19 @@ def figure(curves, cuffs):
     ax.legend(fontsize=7, loc="upper left")
     if panels == 2:
         ax = axes[0][1]
+        import whole_body as wb
         for k, (name, bm) in enumerate(cuffs.items()):
             if bm is not None:
                 base = bm[(bm[:, 0] > 15) & (bm[:, 0] < 20), 2].mean()
                 ax.plot(bm[:, 0] - 20.0, bm[:, 2] / base, f"C{k}-", label=name)
+                # the Tiecks template of its ARI, driven by its own pressure drop
+                index, tt, fit = tiecks_fit(bm)
+                ax.plot(tt - 20.0, fit * wb.baseline(bm[:, 0], bm[:, 2], 20.0) / base, f"C{k}:",
+                        lw=1.2, label=f"{name}: Tiecks ARI {index}")
         ax.axvline(0.0, color="0.5", lw=0.8)
         ax.set_xlabel("time after the cuff release [s]")
         ax.set_ylabel("CBF / baseline (beat means)")
-        ax.set_title("thigh cuff in the whole-body loop")
+        ax.set_title("thigh cuff in the whole-body loop, with each run's Tiecks fit (dotted)")
         ax.legend(fontsize=7)
     fig.tight_layout()
     path = ROOT / "docs" / "figures" / "cerebral_bed_static.png"

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SelfRegulatedVessel" guid="{02ddeda5-8324-b2f9-1ba6-56e526c3a263}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SelfRegulatedVessel" guid="{f7a785e2-0d73-0102-274e-3031435adfc2}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SelfRegulatedVessel" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -511,41 +511,57 @@
     <ScalarVariable name="co2_factor" valueReference="148" description="Factor of the CO2 signal on its pathway&apos;s term (1 when off)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="sympathetic_signal" valueReference="149" description="Sympathetic signal on: the nerve activity s pushes its pathway&apos;s term x to 1 - (1 - x)(1 - gain_sympathetic)^s" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="sympathetic_pathway" valueReference="150" description="Where the sympathetic signal acts: 0 = the PKC drive chi2 of pHSP27 (alpha1, DAG), 1 = the metabolic and CO2 signals&apos; factor on actin polymerisation (NPY, Gi: less cAMP; nothing without those signals)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_sympathetic" valueReference="151" description="Fraction of its pathway&apos;s remaining range the sympathetic signal adds at s = 1" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="0.999" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="sympathetic" valueReference="152" description="Sympathetic nerve activity relative to the published surge (0 at rest, 1 = the surge the gain is fitted to)" causality="input" variability="continuous">
+      <Real min="0" max="10" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sympathetic_factor" valueReference="153" description="Factor of the sympathetic signal on its pathway&apos;s distance from 1 (1 when off)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="132" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="134" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="135" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="141" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="142" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="149" dependencies="1 2 3 4 5 6 7 130 131 148" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="154" dependencies="1 2 3 4 5 6 7 130 131 148 153" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="8"/>
@@ -580,6 +596,7 @@
       <Unknown index="141"/>
       <Unknown index="142"/>
       <Unknown index="149"/>
+      <Unknown index="154"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -61,6 +61,7 @@ network:
       n_ac: 1.230448353831059e0
     metabolic: {pathway: actin, K: 4.095865587624908e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv
     co2: {pathway: actin, K: 5.030102405914011e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv
+    sympathetic: {pathway: camp, gain: 3.4173615389740314e-1} # presets/signals/sympathetic_cat.ssv
     inlet: P
     Pin: 1.2289163252326802e4 # Pa (92.177 mmHg): the start
   - label: precortical # 60 µm at 50 mmHg
@@ -86,6 +87,7 @@ network:
       n_ac: 1.230448353831059e0
     metabolic: {pathway: actin, K: 4.095865587624908e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv
     co2: {pathway: actin, K: 5.030102405914011e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv
+    sympathetic: {pathway: camp, gain: 1.2419801672995721e-1} # presets/signals/sympathetic_cat.ssv
   - label: penetrating # 35 µm at 50 mmHg
     sn: 3
     tn: 4

@@ -117,3 +117,30 @@ def test_the_shipped_file_is_what_its_generator_sizes():
     assert re.sub(number, "#", written) == re.sub(number, "#", shipped), stale
     for a, b in zip(re.findall(number, written), re.findall(number, shipped)):
         assert float(a) == pytest.approx(float(b), rel=1e-9, abs=1e-12), stale
+
+
+def test_the_surge_rule_is_silent_in_hypotension_and_one_at_the_published_surge():
+    # Cassaglia et al. 2008 (data/sympathetic_cerebral.csv): MAP +43 %, activity +53 %
+    # (s = 1); no rise in hypotension
+    from cerebral_bed import sympathetic_activity
+    assert sympathetic_activity(60.0, 92.0) == 0.0
+    assert sympathetic_activity(92.0, 92.0) == 0.0
+    assert sympathetic_activity(92.0 * 1.43, 92.0) == pytest.approx(1.0, rel=1e-12)
+    assert sympathetic_activity(92.0 * 1.215, 92.0) == pytest.approx(0.5, rel=1e-12)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_the_sympathetic_input_constricts_the_pial_arteries_as_the_cats(version):
+    # the gains fitted through this FMU (presets/signals/sympathetic_cat.ssv) reproduce
+    # the cat pial arteries' constriction at sympathetic = 1: -13.1 % over 150 um (pial),
+    # -7.3 % at 150 um and under (precortical); the fit's residual is below 0.01 points
+    names = ["pial.d_mean", "precortical.d_mean"]
+
+    def diameters(s):
+        r = simulate_fmu(path(version), stop_time=1e-3, output_interval=1e-3,
+                         start_values={"p_arterial": 92.177 * MMHG, "p_venous": 1.946 * MMHG,
+                                       "sympathetic": s}, output=names)
+        return np.array([r[n][0] for n in names])
+
+    change = 100 * (diameters(1.0) / diameters(0.0) - 1)
+    assert change == pytest.approx([-13.1, -7.3], abs=0.05)

@@ -8,6 +8,7 @@ use crate::signalling::SignallingParams;
 use crate::signals::co2::Co2Params;
 use crate::signals::metabolic::{MetabolicParams, TissueParams};
 use crate::signals::shear::ShearParams;
+use crate::signals::sympathetic::SympatheticParams;
 use crate::viscosity::{Viscosity, ViscosityLaw};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -275,6 +276,9 @@ pub struct Params {
     pub shear: ShearParams,
     /// The arterial PCO₂'s signal (issue 19, [`crate::signals::co2`]; off).
     pub co2: Co2Params,
+    /// The sympathetic nerves' constricting signal (issue 27 §4,
+    /// [`crate::signals::sympathetic`]; off).
+    pub sympathetic: SympatheticParams,
 }
 
 impl Default for Params {
@@ -295,6 +299,7 @@ impl Default for Params {
             tissue: TissueParams::default(),
             shear: ShearParams::default(),
             co2: Co2Params::default(),
+            sympathetic: SympatheticParams::default(),
         }
     }
 }
@@ -413,6 +418,7 @@ impl Params {
         self.tissue.validate()?;
         self.shear.validate()?;
         self.co2.validate()?;
+        self.sympathetic.validate()?;
         if let Some(l) = &self.linear_wall {
             l.validate()?;
             check(

@@ -51,13 +51,25 @@ fn the_bed_has_its_fixed_port_names() {
             .unwrap_or_else(|| panic!("no variable {name}"))
             .causality
     };
-    for name in ["p_arterial", "p_venous", "p_o2_arterial", "p_co2_arterial"] {
+    for name in [
+        "p_arterial",
+        "p_venous",
+        "p_o2_arterial",
+        "p_co2_arterial",
+        "sympathetic",
+    ] {
         assert_eq!(causality(name), Causality::Input, "{name}");
     }
     for name in ["cbf", "q_venous", "icp", "v_csf", "po2_tissue"] {
         assert_eq!(causality(name), Causality::Output, "{name}");
     }
-    for name in ["icp_fixed", "icp_compartment", "metabolic", "co2"] {
+    for name in [
+        "icp_fixed",
+        "icp_compartment",
+        "metabolic",
+        "co2",
+        "sympathetic_signal",
+    ] {
         assert_eq!(causality(name), Causality::Parameter, "{name}");
     }
     // each generation's diameter, tone and inlet pressure follow its label
@@ -384,19 +396,7 @@ fn one_tissue_is_read_by_every_generation_and_steady_for_the_bed_flow() {
 
 /// The FMU's steady CBF [m³/s] at MAP `map` [mmHg] with `values` set (SI).
 fn fmu_cbf(map: f64, values: &[(&str, f64)]) -> f64 {
-    let mut m = NetworkModel::from_text(&shipped()).unwrap();
-    let iface = m.interface();
-    let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
-    let mut writes = vec![(var("p_arterial"), map * MMHG)];
-    for &(name, x) in values {
-        let v = var(name);
-        writes.push((v, x / v.si_per_cgs()));
-    }
-    m.set(&writes, false).unwrap();
-    m.build(0.0).unwrap();
-    let mut out = Vec::new();
-    m.get(&[var("cbf")], &mut out);
-    out[0] * Unit::Flow.si_per_cgs()
+    fmu_outputs(map, values, &["cbf"])[0] * Unit::Flow.si_per_cgs()
 }
 
 #[test]
@@ -420,4 +420,100 @@ fn hypoxia_and_hypercapnia_dilate_the_bed_and_the_switches_take_the_signals_out(
     );
     assert_eq!(moved, base);
     assert!((base / rest - 1.0).abs() > 1e-3, "{base} against {rest}");
+}
+
+/// The FMU's steady outputs `names` at MAP `map` [mmHg] with `values` set (SI).
+fn fmu_outputs(map: f64, values: &[(&str, f64)], names: &[&str]) -> Vec<f64> {
+    let mut m = NetworkModel::from_text(&shipped()).unwrap();
+    let iface = m.interface();
+    let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
+    let mut writes = vec![(var("p_arterial"), map * MMHG)];
+    for &(name, x) in values {
+        let v = var(name);
+        writes.push((v, x / v.si_per_cgs()));
+    }
+    m.set(&writes, false).unwrap();
+    m.build(0.0).unwrap();
+    let vars: Vec<_> = names.iter().map(|n| var(n)).collect();
+    let mut out = Vec::new();
+    m.get(&vars, &mut out);
+    out
+}
+
+#[test]
+fn the_sympathetic_input_constricts_the_innervated_generations_as_fitted() {
+    let names = ["pial.d_mean", "precortical.d_mean", "cbf"];
+    let rest = fmu_outputs(92.177, &[], &names);
+    // no activity is no signal, bit for bit
+    let off = fmu_outputs(92.177, &[("sympathetic_signal", 0.0)], &names);
+    assert_eq!(rest, off);
+    // the activity of the stimulation reproduces the cat pial arteries' constriction the
+    // gains were fitted to (presets/signals/sympathetic_cat.ssv, examples/
+    // fit_sympathetic.py through the FMU): -13.1 % over 150 µm, -7.3 % at 150 µm and
+    // under; the fit's residual is below 0.01 points, so 0.05 points is the FMU drifting
+    // from the fit
+    let on = fmu_outputs(92.177, &[("sympathetic", 1.0)], &names);
+    let change = |k: usize| 100.0 * (on[k] / rest[k] - 1.0);
+    assert!((change(0) + 13.1).abs() < 0.05, "pial {}", change(0));
+    assert!((change(1) + 7.3).abs() < 0.05, "precortical {}", change(1));
+    assert!(on[2] < rest[2]);
+    // the switch takes the signal out whatever the activity
+    let switched = fmu_outputs(
+        92.177,
+        &[("sympathetic", 1.0), ("sympathetic_signal", 0.0)],
+        &names,
+    );
+    assert_eq!(switched, rest);
+    // a gain of 0 is no signal; a larger gain constricts more
+    let none = fmu_outputs(
+        92.177,
+        &[
+            ("sympathetic", 1.0),
+            ("pial.gain_sympathetic", 0.0),
+            ("precortical.gain_sympathetic", 0.0),
+        ],
+        &names,
+    );
+    assert_eq!(none, rest);
+    let more = fmu_outputs(
+        92.177,
+        &[("sympathetic", 1.0), ("pial.gain_sympathetic", 0.6)],
+        &names,
+    );
+    assert!(more[0] < on[0], "{more:?} against {on:?}");
+}
+
+#[test]
+fn a_sympathetic_activity_out_of_range_is_refused_with_its_name() {
+    let m = NetworkModel::from_text(&shipped()).unwrap();
+    let iface = m.interface();
+    let var = iface.vars.iter().find(|v| v.name == "sympathetic").unwrap();
+    // what the FMI layer checks before it writes (Var::admissible)
+    for bad in [-0.5, 11.0, f64::NAN] {
+        let e = var.admissible(bad).unwrap_err();
+        assert!(e.contains("`sympathetic`"), "{bad}: {e}");
+    }
+    assert!(var.admissible(1.0).is_ok());
+    // and the file's gain out of its range names its line
+    let at = line_of("sympathetic: {pathway: camp");
+    let e = edited(
+        "sympathetic: {pathway: camp, gain: 3",
+        "sympathetic: {pathway: camp, gain: 13",
+    )
+    .err()
+    .unwrap();
+    assert!(
+        e.contains(&format!("line {at}:")) && e.contains("sympathetic.gain"),
+        "{e}"
+    );
+    let e = edited(
+        "sympathetic: {pathway: camp",
+        "sympathetic: {pathway: alpha",
+    )
+    .err()
+    .unwrap();
+    assert!(
+        e.contains(&format!("line {at}:")) && e.contains("`pkc` or `camp`"),
+        "{e}"
+    );
 }

@@ -7,6 +7,9 @@ use self_regulated_vessel::params::Params;
 use self_regulated_vessel::signals::co2::Co2Params;
 use self_regulated_vessel::signals::metabolic::{MetabolicParams, Pathway, TissueParams};
 use self_regulated_vessel::signals::shear::{Pathway as ShearPathway, ShearParams};
+use self_regulated_vessel::signals::sympathetic::{
+    Pathway as SympatheticPathway, SympatheticParams,
+};
 use self_regulated_vessel::units::{mmhg, MMHG};
 use self_regulated_vessel::vessel::{Inputs, Outputs, Signals, Vessel};
 
@@ -102,6 +105,12 @@ fn off_the_options_change_nothing_bit_for_bit() {
         p_o2_tissue: mmhg(2.0),
         p_o2_arterial: mmhg(400.0),
         p_co2_arterial: mmhg(80.0),
+        sympathetic: 3.0,
+    };
+    other.sympathetic = SympatheticParams {
+        enabled: false,
+        pathway: SympatheticPathway::Camp,
+        gain: 0.9,
     };
     let off = run(other, signals);
     assert_eq!(bits(&base), bits(&off));

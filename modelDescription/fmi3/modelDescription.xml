@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SelfRegulatedVessel" instantiationToken="{515e1c44-4f06-e8a3-a060-33f2d3a31d89}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="SelfRegulatedVessel" instantiationToken="{e4a628c4-9ead-2681-698b-642ae33c6a15}" description="Self-regulated (myogenic) cerebral artery: active HGO wall, 1D compliant flow, optional three-element Windkessel" generationTool="self-regulated-vessel 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="SelfRegulatedVessel" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -229,6 +229,11 @@
     <Float64 name="gain_co2" valueReference="146" description="Largest fractional reduction of the CO2 signal&apos;s term" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0.5"/>
     <Float64 name="p_co2_arterial" valueReference="147" description="Arterial PCO2 the CO2 signal reads" causality="input" variability="continuous" declaredType="Pressure" min="0" max="26664.4" start="5332.880000000001"/>
     <Float64 name="co2_factor" valueReference="148" description="Factor of the CO2 signal on its pathway&apos;s term (1 when off)" causality="output" variability="continuous" initial="calculated"/>
+    <Boolean name="sympathetic_signal" valueReference="149" description="Sympathetic signal on: the nerve activity s pushes its pathway&apos;s term x to 1 - (1 - x)(1 - gain_sympathetic)^s" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Int32 name="sympathetic_pathway" valueReference="150" description="Where the sympathetic signal acts: 0 = the PKC drive chi2 of pHSP27 (alpha1, DAG), 1 = the metabolic and CO2 signals&apos; factor on actin polymerisation (NPY, Gi: less cAMP; nothing without those signals)" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
+    <Float64 name="gain_sympathetic" valueReference="151" description="Fraction of its pathway&apos;s remaining range the sympathetic signal adds at s = 1" causality="parameter" variability="fixed" initial="exact" min="0" max="0.999" start="0.5"/>
+    <Float64 name="sympathetic" valueReference="152" description="Sympathetic nerve activity relative to the published surge (0 at rest, 1 = the surge the gain is fitted to)" causality="input" variability="continuous" min="0" max="10" start="0"/>
+    <Float64 name="sympathetic_factor" valueReference="153" description="Factor of the sympathetic signal on its pathway&apos;s distance from 1 (1 when off)" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="time" valueReference="1000" description="Simulation time" causality="independent" variability="continuous" declaredType="Time"/>
     <UInt64 name="n_nodes" valueReference="1001" description="Number of nodes along the vessel, n_elements + 1: the length of the per-node arrays" causality="structuralParameter" variability="fixed" initial="exact" min="2" max="10001" start="11"/>
     <Float64 name="p_nodes" valueReference="1002" description="Pressure at each node, inlet to outlet" causality="output" variability="continuous" initial="calculated" declaredType="Pressure">
@@ -266,49 +271,50 @@
     </Float64>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="7" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="8" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="9" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="10" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="11" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="12" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="13" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="14" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="15" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="16" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="17" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="18" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="19" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="20" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="21" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="22" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="23" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="24" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="25" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="26" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="27" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="28" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="29" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="30" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="31" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="131" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="132" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="133" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="134" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="140" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="141" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="148" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1002" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1003" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1004" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1005" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1006" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1007" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1008" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1009" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1010" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1011" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <Output valueReference="1012" dependencies="0 1 2 3 4 5 6 129 130 147" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="7" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="8" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="9" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="10" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="11" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="12" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="13" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="14" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="15" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="16" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="17" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="18" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="19" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="20" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="21" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="22" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="23" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="24" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="25" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="26" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="27" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="28" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="29" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="30" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="31" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="131" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="132" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="133" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="134" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="140" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="141" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="148" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="153" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1002" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1003" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1004" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1005" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1006" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1007" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1008" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1009" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1010" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1011" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="1012" dependencies="0 1 2 3 4 5 6 129 130 147 152" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>
     <InitialUnknown valueReference="9"/>
@@ -341,6 +347,7 @@
     <InitialUnknown valueReference="140"/>
     <InitialUnknown valueReference="141"/>
     <InitialUnknown valueReference="148"/>
+    <InitialUnknown valueReference="153"/>
     <InitialUnknown valueReference="1002"/>
     <InitialUnknown valueReference="1003"/>
     <InitialUnknown valueReference="1004"/>

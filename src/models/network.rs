@@ -16,6 +16,7 @@ use crate::network::engine::{Engine, EngineState};
 use crate::network::inlet::Inlet;
 use crate::network::{Initial, Network, Node, Terminal};
 use crate::params::{Numerics, Params};
+use crate::signals::sympathetic::SympatheticParams;
 use crate::units::Unit;
 use crate::vessel::{Inputs, Signals, MAX_STEP_RATIO, MAX_SUBSTEPS};
 use serde::{Deserialize, Serialize};
@@ -60,6 +61,7 @@ enum Port {
     WallShear,
     ShearFactor,
     Co2Factor,
+    SympatheticFactor,
 }
 
 const PORTS: [(Port, &str, Option<Unit>, &str); 7] = [
@@ -125,7 +127,7 @@ const TONE: [(Port, &str, Option<Unit>, &str); 2] = [
 
 /// A bed's options' outputs (issue 19, [`crate::network::bed`]): one vessel's, each when
 /// its option is on.
-const SIGNAL_PORTS: [(Port, &str, Option<Unit>, &str); 5] = [
+const SIGNAL_PORTS: [(Port, &str, Option<Unit>, &str); 6] = [
     (
         Port::Po2,
         "po2_tissue",
@@ -156,6 +158,12 @@ const SIGNAL_PORTS: [(Port, &str, Option<Unit>, &str); 5] = [
         None,
         "Factor of the bed's CO2 signal on its pathway's term",
     ),
+    (
+        Port::SympatheticFactor,
+        "sympathetic_factor",
+        None,
+        "Factor of the bed's sympathetic signal on its pathway's distance from 1",
+    ),
 ];
 
 /// Whether a bed with options `b` reports `port`.
@@ -165,6 +173,7 @@ fn reports(b: &crate::network::bed::BedSignals, port: Port) -> bool {
         Port::MetFactor => b.metabolic.enabled,
         Port::WallShear | Port::ShearFactor => b.shear.enabled,
         Port::Co2Factor => b.co2.enabled,
+        Port::SympatheticFactor => b.sympathetic.enabled,
         _ => false,
     }
 }
@@ -174,6 +183,7 @@ fn reports(b: &crate::network::bed::BedSignals, port: Port) -> bool {
 enum Signal {
     Metabolic,
     Co2,
+    Sympathetic,
 }
 
 /// How a variable is read and written (its [`Var::key`] indexes the model's roles).
@@ -212,6 +222,10 @@ enum Role {
     Po2Tissue(usize),
     /// The arterial PCO₂ of the blood entering the beds with the CO₂ signal.
     Pco2Arterial,
+    /// The sympathetic nerves' activity the segments with the signal read.
+    Sympathetic,
+    /// The gain of segment k's sympathetic signal.
+    SympatheticGain(usize),
     Output(usize, Port),
 }
 
@@ -407,6 +421,12 @@ fn layout(net: &Network, text: &str) -> Result<Layout, String> {
             Role::Switch(Signal::Co2),
             "the segments' CO2 signals (off: none of them acts)",
         ),
+        (
+            "sympathetic_signal",
+            net.segments.iter().any(|s| s.signals.sympathetic.enabled),
+            Role::Switch(Signal::Sympathetic),
+            "the segments' sympathetic signals (off: none of them acts)",
+        ),
     ] {
         if on {
             push(
@@ -442,7 +462,30 @@ fn layout(net: &Network, text: &str) -> Result<Layout, String> {
             Role::Pco2Arterial,
         );
     }
+    if net.segments.iter().any(|s| s.signals.sympathetic.enabled) {
+        push(
+            "sympathetic".into(),
+            None,
+            "Sympathetic nerve activity relative to the published surge (0 at rest, 1 = the surge the segments' gains are fitted to)".into(),
+            Causality::Input,
+            Some(SympatheticParams::ACTIVITY),
+            Some(signals.sympathetic),
+            Role::Sympathetic,
+        );
+    }
     for (k, s) in net.segments.iter().enumerate() {
+        let g = &s.signals.sympathetic;
+        if g.enabled {
+            push(
+                format!("{}.gain_sympathetic", s.label),
+                None,
+                format!("Fraction of its pathway's remaining range the sympathetic signal of {} adds at sympathetic = 1", s.label),
+                Causality::Parameter,
+                Some(SympatheticParams::GAIN),
+                Some(g.gain),
+                Role::SympatheticGain(k),
+            );
+        }
         if s.signals.metabolic.enabled && !s.signals.tissue.enabled && net.tissue.is_none() {
             push(
                 format!("{}.p_o2_tissue", s.label),
@@ -753,6 +796,7 @@ impl NetworkModel {
                         | Role::Po2Arterial
                         | Role::Po2Tissue(_)
                         | Role::Pco2Arterial
+                        | Role::Sympathetic
                 )
             })
             .map(|(k, r)| (*r, k))
@@ -761,12 +805,13 @@ impl NetworkModel {
     /// The beds' PO₂ inputs at `t` into the communication step, into the engine.
     fn set_signals(&self, engine: &mut Engine, t: f64) {
         let at = |k: usize| self.values[k] + self.rates[k] * t;
-        let (mut arterial, mut pco2) = (None, None);
+        let (mut arterial, mut pco2, mut sympathetic) = (None, None, None);
         let mut tissue = BTreeMap::new();
         for (role, k) in self.inputs() {
             match role {
                 Role::Po2Arterial => arterial = Some(at(k)),
                 Role::Pco2Arterial => pco2 = Some(at(k)),
+                Role::Sympathetic => sympathetic = Some(at(k)),
                 Role::Po2Tissue(seg) => {
                     tissue.insert(seg, at(k));
                 }
@@ -780,6 +825,7 @@ impl NetworkModel {
                     p_o2_arterial: arterial.unwrap_or(d.p_o2_arterial),
                     p_o2_tissue: tissue.get(&k).copied().unwrap_or(d.p_o2_tissue),
                     p_co2_arterial: pco2.unwrap_or(d.p_co2_arterial),
+                    sympathetic: sympathetic.unwrap_or(d.sympathetic),
                 };
                 engine.set_signals(k, signals);
             }
@@ -793,9 +839,14 @@ impl NetworkModel {
                 .is_some_and(|x| x == 0.0)
         };
         let (metabolic, co2) = (off(Signal::Metabolic), off(Signal::Co2));
-        for s in &mut net.segments {
+        let sympathetic = off(Signal::Sympathetic);
+        for (k, s) in net.segments.iter_mut().enumerate() {
+            if let Some(g) = self.value_where(|r| *r == Role::SympatheticGain(k)) {
+                s.signals.sympathetic.gain = g;
+            }
             s.signals.metabolic.enabled &= !metabolic;
             s.signals.co2.enabled &= !co2;
+            s.signals.sympathetic.enabled &= !sympathetic;
         }
         Engine::new(net, &Params::default(), self.value(Role::DtMax))
     }
@@ -880,6 +931,7 @@ impl NetworkModel {
             Port::WallShear => e.vessel(k).outputs().wall_shear,
             Port::ShearFactor => e.vessel(k).outputs().shear_factor,
             Port::Co2Factor => e.vessel(k).outputs().co2_factor,
+            Port::SympatheticFactor => e.vessel(k).outputs().sympathetic_factor,
         }
     }
 }

@@ -1,15 +1,17 @@
 //! A myogenic bed's options (issue 19, `docs/model-card-network.md` §7e): the shear
-//! signal, the metabolic signal, the tissue's O₂ compartment and the CO₂ signal of its
-//! vessels, read from the bed's `shear`, `metabolic`, `tissue` and `co2` maps of the
+//! signal, the metabolic signal, the tissue's O₂ compartment, the CO₂ and the sympathetic
+//! signals of its vessels, read from the bed's `shear`, `metabolic`, `tissue`, `co2` and
+//! `sympathetic` maps of the
 //! network file (SI units), and
 //! put into the parameters of the one vessel the engine steps for the bed.
 
-use super::file::{line, At, BedFile, FileError, SignalFile, TissueFile};
+use super::file::{line, At, BedFile, FileError, SignalFile, SympatheticFile, TissueFile};
 use crate::bounds::Range;
 use crate::params::Params;
 use crate::signals::co2::Co2Params;
 use crate::signals::metabolic::{MetabolicParams, Pathway as MetabolicPathway, TissueParams};
 use crate::signals::shear::{Pathway as ShearPathway, ShearParams};
+use crate::signals::sympathetic::{Pathway as SympatheticPathway, SympatheticParams};
 use crate::units::Unit;
 
 /// The options of a bed's vessels (internal CGS units; the tissue is the whole bed's).
@@ -20,6 +22,7 @@ pub struct BedSignals {
     pub metabolic: MetabolicParams,
     pub tissue: TissueParams,
     pub co2: Co2Params,
+    pub sympathetic: SympatheticParams,
 }
 
 /// `v` (SI) in internal units, within `range` (internal units), or the line and reason.
@@ -142,6 +145,7 @@ pub struct SignalMaps<'a> {
     pub metabolic: Option<&'a SignalFile>,
     pub tissue: Option<&'a TissueFile>,
     pub co2: Option<&'a SignalFile>,
+    pub sympathetic: Option<&'a SympatheticFile>,
 }
 
 impl SignalMaps<'_> {
@@ -153,6 +157,7 @@ impl SignalMaps<'_> {
             k(self.metabolic),
             k(self.co2),
             self.tissue.map(|t| line(&t.cmro2)),
+            self.sympathetic.map(|f| line(&f.gain)),
         ]
         .into_iter()
         .flatten()
@@ -168,6 +173,7 @@ impl BedSignals {
             metabolic: b.metabolic.as_ref(),
             tissue: b.tissue.as_ref(),
             co2: b.co2.as_ref(),
+            sympathetic: b.sympathetic.as_ref(),
         };
         BedSignals::read_maps(&maps, label)
     }
@@ -230,6 +236,24 @@ impl BedSignals {
         if let Some(f) = b.tissue {
             s.tissue = tissue(&f.cmro2, &f.volume, &f.blood_volume, label)?;
         }
+        if let Some(f) = b.sympathetic {
+            let camp = choice(&f.pathway, ["pkc", "camp"], "sympathetic.pathway", label)?;
+            s.sympathetic = SympatheticParams {
+                enabled: true,
+                pathway: if camp {
+                    SympatheticPathway::Camp
+                } else {
+                    SympatheticPathway::Pkc
+                },
+                gain: ranged(
+                    &f.gain,
+                    None,
+                    SympatheticParams::GAIN,
+                    "sympathetic.gain",
+                    label,
+                )?,
+            };
+        }
         Ok(s)
     }
 
@@ -242,6 +266,7 @@ impl BedSignals {
         p.metabolic = self.metabolic;
         p.tissue = self.tissue;
         p.co2 = self.co2;
+        p.sympathetic = self.sympathetic;
         if self.tissue.enabled {
             p.tissue.cmro2 /= n_parallel;
             p.tissue.volume /= n_parallel;
@@ -251,6 +276,10 @@ impl BedSignals {
 
     /// Whether any option is on.
     pub fn any(&self) -> bool {
-        self.shear.enabled || self.metabolic.enabled || self.tissue.enabled || self.co2.enabled
+        self.shear.enabled
+            || self.metabolic.enabled
+            || self.tissue.enabled
+            || self.co2.enabled
+            || self.sympathetic.enabled
     }
 }

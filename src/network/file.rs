@@ -150,6 +150,7 @@ pub struct VesselFile {
     pub metabolic: Option<SignalFile>,
     pub tissue: Option<TissueFile>,
     pub co2: Option<SignalFile>,
+    pub sympathetic: Option<SympatheticFile>,
 }
 
 /// A myogenic bed: `n_parallel` self-regulated vessels of a preset, draining into their
@@ -170,6 +171,7 @@ pub struct BedFile {
     pub metabolic: Option<SignalFile>,
     pub tissue: Option<TissueFile>,
     pub co2: Option<SignalFile>,
+    pub sympathetic: Option<SympatheticFile>,
 }
 
 /// `shear:`, `metabolic:` or `co2:` of a bed: the signal's pathway (shear: `pkc`, the
@@ -185,6 +187,16 @@ pub struct SignalFile {
     pub n: At<f64>,
     pub gain: At<f64>,
     pub tau: Option<At<f64>>,
+}
+
+/// `sympathetic:` of a bed or an `hgo` segment: its signal's pathway (`pkc`, the default,
+/// or `camp`) and gain g (`crate::signals::sympathetic`); the activity is the network's
+/// `sympathetic` input.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SympatheticFile {
+    pub pathway: Option<At<String>>,
+    pub gain: At<f64>,
 }
 
 /// `tissue:` of a bed: the whole bed's tissue, its largest O₂ consumption [m³ O₂/s], its

@@ -321,11 +321,12 @@ fn segment(v: &VesselFile) -> Result<Segment, FileError> {
         metabolic: v.metabolic.as_ref(),
         tissue: v.tissue.as_ref(),
         co2: v.co2.as_ref(),
+        sympathetic: v.sympathetic.as_ref(),
     };
     if let (false, Some(at)) = (hgo, maps.first_line().or(v.parameters.as_ref().map(|_| at))) {
         return Err(FileError::at(
             at,
-            format!("{label}: `parameters` and the signals (`shear`, `metabolic`, `tissue`, `co2`) are an `hgo` segment's"),
+            format!("{label}: `parameters` and the signals (`shear`, `metabolic`, `tissue`, `co2`, `sympathetic`) are an `hgo` segment's"),
         ));
     }
     Ok(Segment {

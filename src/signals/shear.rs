@@ -92,8 +92,14 @@ impl ShearParams {
         }
         let f = self.factor(tau);
         match self.pathway {
-            Pathway::Pkc => Modulation { phsp27: f, ..base },
-            Pathway::Rok => Modulation { rok: f, ..base },
+            Pathway::Pkc => Modulation {
+                phsp27: base.phsp27 * f,
+                ..base
+            },
+            Pathway::Rok => Modulation {
+                rok: base.rok * f,
+                ..base
+            },
         }
     }
 }

@@ -16,6 +16,7 @@ use crate::signalling::{Activation, SignallingParams};
 use crate::signals::co2::Co2Params;
 use crate::signals::metabolic::{MetabolicParams, Pathway, TissueParams};
 use crate::signals::shear::{Pathway as ShearPathway, ShearParams};
+use crate::signals::sympathetic::{Pathway as SympatheticPathway, SympatheticParams};
 use crate::units::Unit;
 use crate::vessel::{Inputs, Outputs, Signals};
 use crate::viscosity::ViscosityLaw;
@@ -170,10 +171,13 @@ macro_rules! input {
         input!($name, $desc, $field; Inputs::PRESSURE)
     };
     ($name:literal, $desc:literal, $($field:ident).+; $range:expr) => {
+        input!($name, Some(Unit::Pressure), $desc, $($field).+; $range)
+    };
+    ($name:literal, $unit:expr, $desc:literal, $($field:ident).+; $range:expr) => {
         Variable {
             name: $name,
             kind: Kind::Real,
-            unit: Some(Unit::Pressure),
+            unit: $unit,
             description: $desc,
             role: Role::Input {
                 get: |i| i.$($field).+,
@@ -460,6 +464,12 @@ pub static TABLE: &[Variable] = &[
     param!("gain_co2", Real, None, "Largest fractional reduction of the CO2 signal's term", co2.gain, Range::FRACTION),
     input!("p_co2_arterial", "Arterial PCO2 the CO2 signal reads", signals.p_co2_arterial; Signals::PCO2),
     output!("co2_factor", None, "Factor of the CO2 signal on its pathway's term (1 when off)", co2_factor),
+    // the sympathetic nerves' signal (issue 27 §4, docs/model-card-network.md §7i)
+    flag!("sympathetic_signal", "Sympathetic signal on: the nerve activity s pushes its pathway's term x to 1 - (1 - x)(1 - gain_sympathetic)^s", sympathetic.enabled),
+    choice!("sympathetic_pathway", "Where the sympathetic signal acts: 0 = the PKC drive chi2 of pHSP27 (alpha1, DAG), 1 = the metabolic and CO2 signals' factor on actin polymerisation (NPY, Gi: less cAMP; nothing without those signals)", sympathetic.pathway, SympatheticPathway::Pkc, SympatheticPathway::Camp),
+    param!("gain_sympathetic", Real, None, "Fraction of its pathway's remaining range the sympathetic signal adds at s = 1", sympathetic.gain, SympatheticParams::GAIN),
+    input!("sympathetic", None, "Sympathetic nerve activity relative to the published surge (0 at rest, 1 = the surge the gain is fitted to)", signals.sympathetic; SympatheticParams::ACTIVITY),
+    output!("sympathetic_factor", None, "Factor of the sympathetic signal on its pathway's distance from 1 (1 when off)", sympathetic_factor),
 ];
 
 /// The variable with value reference `vr`.
@@ -622,6 +632,7 @@ mod tests {
                 "met_pathway",
                 "shear_pathway",
                 "co2_pathway",
+                "sympathetic_pathway",
             ]
             .contains(&v.name);
             if let (Role::Parameter { set, .. }, false) = (v.role, is_enum) {

@@ -56,6 +56,9 @@ pub struct Outputs {
     pub shear_factor: f64,
     /// The CO₂ signal's factor on its pathway's term (1 when off) [-].
     pub co2_factor: f64,
+    /// The sympathetic signal's factor on the ROK drive's distance from full activation
+    /// (1 when off) [-].
+    pub sympathetic_factor: f64,
 }
 
 impl Vessel {
@@ -122,6 +125,10 @@ impl Vessel {
             }),
             o2_consumption: self.tissue_on(|t| t.consumption(st.po2)),
             co2_factor: self.params.co2.factor(st.inputs.signals.p_co2_arterial),
+            sympathetic_factor: self
+                .params
+                .sympathetic
+                .factor(st.inputs.signals.sympathetic),
             wall_shear: mean(&shear),
             shear_factor: match self.params.tone_mode {
                 _ if !self.params.shear.enabled => 1.0,
@@ -158,9 +165,9 @@ impl Vessel {
         }
     }
 
-    /// The metabolic and CO₂ signals' modulation of the signalling (`steady`: as in a
-    /// steady state, the metabolic activation at its equilibrium):
-    /// [`signalling::Modulation::NONE`], exactly, when both are off.
+    /// The metabolic, CO₂ and sympathetic signals' modulation of the signalling
+    /// (`steady`: as in a steady state, the metabolic activation at its equilibrium):
+    /// [`signalling::Modulation::NONE`], exactly, when all are off.
     pub(super) fn modulation(&self, inputs: &Inputs, steady: bool) -> signalling::Modulation {
         let m = &self.params.metabolic;
         let base = if m.enabled {
@@ -168,9 +175,10 @@ impl Vessel {
         } else {
             signalling::Modulation::NONE
         };
-        self.params
-            .co2
-            .modulate(base, inputs.signals.p_co2_arterial)
+        let s = &inputs.signals;
+        let p = &self.params;
+        p.sympathetic
+            .modulate(p.co2.modulate(base, s.p_co2_arterial), s.sympathetic)
     }
 
     /// Wall shear stress of flow `q` through a lumen of area `a` [dyn/cm²]

@@ -23,23 +23,27 @@ pub struct Inputs {
 
 /// The metabolic signal's inputs [dyn/cm²]: the tissue PO₂ it reads when the tissue
 /// compartment is off, and the arterial PO₂ of the blood the bed receives when it is on;
-/// and the arterial PCO₂ the CO₂ signal reads.
+/// the arterial PCO₂ the CO₂ signal reads; and the sympathetic nerves' activity
+/// relative to a published surge ([`crate::signals::sympathetic`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Signals {
     pub p_o2_tissue: f64,
     pub p_o2_arterial: f64,
     pub p_co2_arterial: f64,
+    pub sympathetic: f64,
 }
 
 impl Default for Signals {
     /// A brain tissue PO₂ of 30 mmHg, an arterial PO₂ of 95 mmHg
-    /// (docs/model-card-metabolic.md §2) and an arterial PCO₂ of 40 mmHg.
+    /// (docs/model-card-metabolic.md §2), an arterial PCO₂ of 40 mmHg, no sympathetic
+    /// activity.
     fn default() -> Self {
         Signals {
             p_o2_tissue: 30.0 * MMHG,
             p_o2_arterial: 95.0 * MMHG,
             p_co2_arterial: 40.0 * MMHG,
+            sympathetic: 0.0,
         }
     }
 }
@@ -78,6 +82,14 @@ impl Signals {
                     reason,
                 });
             }
+        }
+        let s = self.sympathetic;
+        if !s.is_finite() || !crate::signals::sympathetic::SympatheticParams::ACTIVITY.within(s) {
+            return Err(VesselError::Input {
+                name: "sympathetic",
+                value: s,
+                reason: "outside the admissible range 0 to 10 (1 = the published surge)",
+            });
         }
         Ok(())
     }
