@@ -304,6 +304,14 @@ def write_signal_set(name, description, values):
     print("wrote", path)
 
 
+def write_bed_set(name, description, values):
+    """A parameter set of the bed FMU `values` (its names, SI) fitted through it, as
+    presets/signals/<name>.ssv with the units of its model description (--write)."""
+    path = SIGNALS / f"{name}.ssv"
+    write_ssv(path, name, description, values, read_model_description(str(BED_FMU)))
+    print("wrote", path)
+
+
 METABOLIC_FIT = read_ssv_typed(SIGNALS / "metabolic_harris_2013.ssv")
 # The shear signal fitted to the flow-induced constriction of the isolated rat MCA (Bryan et
 # al. 2001: 8 % at 20 dyn/cm2) by examples/fit_shear.py at 85 mmHg: the PKC pathway, n = 2

@@ -119,17 +119,26 @@ fn starling(r1: f64, r2: f64, icp: f64) -> String {
     )
 }
 
-/// A fitted signal's map for a segment (`metabolic` or `co2`), from its SSV's values.
-fn signal_map(what: &str, set: &[(String, f64)]) -> Result<String, Box<dyn Error>> {
+/// A fitted signal's map for a segment (`metabolic` or `co2`), from its SSV's values
+/// `set` with the segment's half-activation from the bed's own fit `bed` (the bed FMU's
+/// `{label}.k_po2_met`, `{label}.k_co2`) where that names it.
+fn signal_map(
+    what: &str,
+    set: &[(String, f64)],
+    bed: &[(String, f64)],
+    label: &str,
+) -> Result<String, Box<dyn Error>> {
     let get = |name: &str| {
-        set.iter()
-            .find(|(n, _)| n == name)
+        let tuned = format!("{label}.{name}");
+        bed.iter()
+            .find(|(n, _)| *n == tuned)
+            .or_else(|| set.iter().find(|(n, _)| n == name))
             .map(|(_, v)| *v)
             .ok_or_else(|| format!("{name} is not in the {what} signal set"))
     };
     Ok(match what {
         "metabolic" => format!(
-            "    metabolic: {{pathway: {}, K: {:e}, n: {:e}, gain: {:e}, tau: {:e}}} # presets/signals/metabolic_harris_2013.ssv\n",
+            "    metabolic: {{pathway: {}, K: {:e}, n: {:e}, gain: {:e}, tau: {:e}}} # presets/signals/metabolic_harris_2013.ssv, K: cerebral_bed_signals.ssv\n",
             ["lc20", "actin"][get("met_pathway")? as usize],
             get("k_po2_met")?,
             get("n_po2_met")?,
@@ -137,7 +146,7 @@ fn signal_map(what: &str, set: &[(String, f64)]) -> Result<String, Box<dyn Error
             get("tau_met")?
         ),
         _ => format!(
-            "    co2: {{pathway: {}, K: {:e}, n: {:e}, gain: {:e}}} # presets/signals/co2_awake.ssv\n",
+            "    co2: {{pathway: {}, K: {:e}, n: {:e}, gain: {:e}}} # presets/signals/co2_awake.ssv, K: cerebral_bed_signals.ssv\n",
             ["lc20", "actin"][get("co2_pathway")? as usize],
             get("k_co2")?,
             get("n_co2")?,
@@ -151,31 +160,49 @@ fn signal_map(what: &str, set: &[(String, f64)]) -> Result<String, Box<dyn Error
 /// the 13.1 % the cat data ask for).
 const SYMPATHETIC_PATHWAY: &str = "camp";
 
-/// Each innervated generation's `sympathetic` map (by label), from the bed FMU's parameter
-/// set of the fitted signal (`{label}.gain_sympathetic`).
-fn sympathetic_maps(set: &[(String, f64)]) -> Vec<(String, String)> {
-    set.iter()
-        .filter_map(|(n, g)| Some((n.strip_suffix(".gain_sympathetic")?, *g)))
-        .map(|(label, g)| {
-            let line = format!(
-                "    sympathetic: {{pathway: {SYMPATHETIC_PATHWAY}, gain: {g:e}}} # presets/signals/sympathetic_cat.ssv\n"
-            );
-            (label.to_string(), line)
+/// Each generation's signal maps (by label): the metabolic and CO₂ signals of their
+/// SSVs with the bed's own half-activations (`presets/signals/cerebral_bed_signals.ssv`,
+/// examples/fit_bed_signals.py), and the sympathetic signal where its set
+/// (`sympathetic_cat.ssv`) gives the generation a gain. The sympathetic signal acts only
+/// with nerve activity, none at the sizing's rest.
+fn signal_maps() -> Result<Vec<(String, String)>, Box<dyn Error>> {
+    let (met, co2) = (
+        ssv("signals/metabolic_harris_2013")?,
+        ssv("signals/co2_awake")?,
+    );
+    let (bed, sympathetic) = (
+        ssv("signals/cerebral_bed_signals")?,
+        ssv("signals/sympathetic_cat")?,
+    );
+    GENERATIONS
+        .iter()
+        .map(|&(label, ..)| {
+            let mut lines =
+                signal_map("metabolic", &met, &bed, label)? + &signal_map("co2", &co2, &bed, label)?;
+            if let Some((_, g)) = sympathetic
+                .iter()
+                .find(|(n, _)| *n == format!("{label}.gain_sympathetic"))
+            {
+                let _ = writeln!(
+                    lines,
+                    "    sympathetic: {{pathway: {SYMPATHETIC_PATHWAY}, gain: {g:e}}} # presets/signals/sympathetic_cat.ssv"
+                );
+            }
+            Ok((label.to_string(), lines))
         })
         .collect()
 }
 
 /// The network file of the generations `gens` (index, count, Rlf [m]) in series, the
 /// first with a pressure inlet at `p_in` [mmHg], the last closed by `outlet` (its lines);
-/// each segment with the `signals` maps (none for the sizing).
+/// each segment with its `signals` maps (by label).
 fn text(
     fit: &[(String, f64)],
     gens: &[(usize, f64, f64)],
     p_in: f64,
     outlet: &str,
     header: &str,
-    signals: &str,
-    sympathetic: &[(String, String)],
+    signals: &[(String, String)],
 ) -> String {
     let mut s = String::from(header);
     s.push_str("network:\n");
@@ -190,9 +217,8 @@ fn text(
         for (name, v) in fit {
             let _ = writeln!(s, "      {name}: {v:e}");
         }
-        s.push_str(signals);
-        if let Some((_, line)) = sympathetic.iter().find(|(l, _)| l == label) {
-            s.push_str(line);
+        if let Some((_, lines)) = signals.iter().find(|(l, _)| l == label) {
+            s.push_str(lines);
         }
         if i == 0 {
             let _ = writeln!(
@@ -248,10 +274,7 @@ tissue:
 
 fn main() -> Result<(), Box<dyn Error>> {
     let fit = ssv("fitted/golding_1998_rat_mca")?;
-    let signals = signal_map("metabolic", &ssv("signals/metabolic_harris_2013")?)?
-        + &signal_map("co2", &ssv("signals/co2_awake")?)?;
-    // the sympathetic signal acts only with nerve activity: none while sizing (at rest)
-    let sympathetic = sympathetic_maps(&ssv("signals/sympathetic_cat")?);
+    let signals = signal_maps()?;
     // the preset's active inner diameter at REFERENCE_MMHG without flow
     let mut base = Params::default();
     for (name, v) in &fit {
@@ -293,7 +316,6 @@ fn main() -> Result<(), Box<dyn Error>> {
                 &starling(si(r1), si(r2), icp),
                 &tissue_block(),
                 &signals,
-                &[],
             );
             inflow(&t, None)
         };
@@ -325,7 +347,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     // the pial count: the flow over one pial artery's from P_AO to p_mid, in the skull
     let one = [(0, 1.0, rlf(0))];
     let held = format!("    outlet: pressure\n    Pout: {:e}\n", p_mid * MMHG * 0.1);
-    let pial = text(&fit, &one, P_AO, &held, "", &signals, &[]).replace(
+    let pial = text(&fit, &one, P_AO, &held, "", &signals).replace(
         "    M: 10\n",
         &format!("    M: 10\n    Pext: {:e}\n", icp * MMHG * 0.1),
     );
@@ -377,7 +399,6 @@ ports:
         &starling(si(r1), si(r2), icp),
         &header,
         &signals,
-        &sympathetic,
     );
     // the whole bed carries q_bed at rest
     let (q, icp_bed, po2) = inflow(&file, None)?;

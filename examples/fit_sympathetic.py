@@ -29,13 +29,10 @@ import pathlib
 import sys
 
 import numpy as np
-from fmpy import read_model_description
 from scipy.optimize import least_squares
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
-from cerebral_bed import BED_FMU, MMHG, ROOT, SIGNALS, BedFMU  # noqa: E402
-from calibrate import write_ssv  # noqa: E402
+from cerebral_bed import MMHG, ROOT, BedFMU, write_bed_set  # noqa: E402
 
 DATA = ROOT / "data" / "pial_calibre_responses.csv"
 CHECKS = ROOT / "data" / "sympathetic_cerebral.csv"
@@ -108,13 +105,11 @@ def main():
         r = rows[key]
         print(f"  CBF {label}: {100 * got:+.1f} %  (Heistad 1978 cats, {key}: {r['value']} ± {r['spread']} % {r['spread_kind']})")
     if "--write" in sys.argv:
-        md = read_model_description(str(BED_FMU))
         values = {f"{g}.gain_sympathetic": float(x) for g, x in gains.items()}
         desc = ("The sympathetic signal's gains fitted to the cat pial arteries' constriction on "
                 "sympathetic stimulation (-13.1 % over 150 um: pial; -7.3 % at 150 um and under: "
                 "precortical) by examples/fit_sympathetic.py through the cerebral bed FMU; apply to it")
-        write_ssv(SIGNALS / "sympathetic_cat.ssv", "sympathetic_cat", desc, values, md)
-        print("wrote", SIGNALS / "sympathetic_cat.ssv")
+        write_bed_set("sympathetic_cat", desc, values)
 
 
 if __name__ == "__main__":

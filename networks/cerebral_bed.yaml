@@ -3,7 +3,7 @@
 # bed between the arterial and the venous pressure, the generations of
 # examples/cerebral_bed.py in series, sized at the whole-body loop's start (MAP 92.177
 # mmHg, vena cava 1.946 mmHg, CBF 10.7723 mL/s = 13 % of the output): the pial
-# arteries hold 0.475 of the drop to max(ICP, Pout) = 9.868 mmHg (the ICP
+# arteries hold 0.475 of the drop to max(ICP, Pout) = 9.693 mmHg (the ICP
 # the steady state of the intracranial compartment), R1 the capillaries' rest (sized), R2
 # the bridging veins (4.6 mmHg to the ICP).
 # d_ref = 204.100 µm: the preset's active diameter at 50 mmHg.
@@ -46,7 +46,7 @@ network:
     wall: hgo
     preset: baseline
     Rlf: 9.79911807937285e-5 # m
-    n_parallel: 4.6341593022197145e2
+    n_parallel: 5.844940680984191e2
     parameters: # presets/fitted/golding_1998_rat_mca.ssv
       chi1_k: 6.427791232645738e3
       chi1_n: 5.016051546915744e0
@@ -59,9 +59,9 @@ network:
       k_ac: 1.6419205918005325e1
       k_pse_bar: 1.5372397052871988e-3
       n_ac: 1.230448353831059e0
-    metabolic: {pathway: actin, K: 4.095865587624908e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv
-    co2: {pathway: actin, K: 5.030102405914011e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv
-    sympathetic: {pathway: camp, gain: 3.4173615389740314e-1} # presets/signals/sympathetic_cat.ssv
+    metabolic: {pathway: actin, K: 4.336289758375186e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv, K: cerebral_bed_signals.ssv
+    co2: {pathway: actin, K: 5.344710404687031e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv, K: cerebral_bed_signals.ssv
+    sympathetic: {pathway: camp, gain: 4.2976404172740257e-1} # presets/signals/sympathetic_cat.ssv
     inlet: P
     Pin: 1.2289163252326802e4 # Pa (92.177 mmHg): the start
   - label: precortical # 60 µm at 50 mmHg
@@ -85,9 +85,9 @@ network:
       k_ac: 1.6419205918005325e1
       k_pse_bar: 1.5372397052871988e-3
       n_ac: 1.230448353831059e0
-    metabolic: {pathway: actin, K: 4.095865587624908e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv
-    co2: {pathway: actin, K: 5.030102405914011e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv
-    sympathetic: {pathway: camp, gain: 1.2419801672995721e-1} # presets/signals/sympathetic_cat.ssv
+    metabolic: {pathway: actin, K: 4.336289758375186e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv, K: cerebral_bed_signals.ssv
+    co2: {pathway: actin, K: 5.344710404687031e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv, K: cerebral_bed_signals.ssv
+    sympathetic: {pathway: camp, gain: 2.0673608648091663e-1} # presets/signals/sympathetic_cat.ssv
   - label: penetrating # 35 µm at 50 mmHg
     sn: 3
     tn: 4
@@ -109,14 +109,14 @@ network:
       k_ac: 1.6419205918005325e1
       k_pse_bar: 1.5372397052871988e-3
       n_ac: 1.230448353831059e0
-    metabolic: {pathway: actin, K: 4.095865587624908e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv
-    co2: {pathway: actin, K: 5.030102405914011e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv
+    metabolic: {pathway: actin, K: 4.336289758375186e3, n: 8e0, gain: 1e0, tau: 3.669e2} # presets/signals/metabolic_harris_2013.ssv, K: cerebral_bed_signals.ssv
+    co2: {pathway: actin, K: 5.344710404687031e3, n: 1.6e1, gain: 1e0} # presets/signals/co2_awake.ssv, K: cerebral_bed_signals.ssv
     outlet: starling # the capillaries (R1), the veins (Cc), the bridging veins (R2)
-    R1: 3.870730555883226e8 # Pa s/m^3
+    R1: 3.77276190671014e8 # Pa s/m^3
     R2: 5.693105252653674e7 # Pa s/m^3
     Cc: 1.5001275108384212e-10 # m^3/Pa (0.02 mL/mmHg)
     Pout: 2.59404882044e2 # Pa (1.946 mmHg)
-    ICP: 1.3156058477085373e3 # Pa (9.868 mmHg): the compartment's steady state at rest, and icp_fixed
+    ICP: 1.2923328245558666e3 # Pa (9.693 mmHg): the compartment's steady state at rest, and icp_fixed
     csf: # Ursino & Lodi 1997 (data/intracranial_ursino_lodi.csv)
       kE: 1.1e5 # 1/m^3 (0.11 /mL)
       Rf: 3.1730636e11 # Pa s/m^3 (2380 mmHg s/mL)

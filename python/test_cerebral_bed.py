@@ -144,3 +144,14 @@ def test_the_sympathetic_input_constricts_the_pial_arteries_as_the_cats(version)
 
     change = 100 * (diameters(1.0) / diameters(0.0) - 1)
     assert change == pytest.approx([-13.1, -7.3], abs=0.05)
+
+
+def test_the_shipped_bed_meets_the_data_its_signals_were_fitted_to_in_it():
+    # examples/fit_bed_signals.py fits K_met and K_CO2 in this bed, and the generator
+    # resizes the bed with them; the shipped file is their fixed point (5 rounds, the
+    # last moving the responses by < 0.1 %): Harris et al. 2013 x1.154 at PaO2 52 mmHg
+    # and the awake CO2 reactivity 3.65 %/mmHg, each within 0.5 % of its response
+    import fit_bed_signals as f
+    hypoxia, reactivity = f.responses(f.shipped())
+    assert hypoxia - 1.0 == pytest.approx(0.154, rel=5e-3)
+    assert reactivity == pytest.approx(3.65, rel=5e-3)

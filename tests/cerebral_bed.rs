@@ -39,18 +39,21 @@ fn steady_bed(map: f64) -> Engine {
     e
 }
 
+/// The causality of the variable `name` of an interface.
+fn causality_of(iface: &self_regulated_vessel::fmi::model::Interface, name: &str) -> Causality {
+    iface
+        .vars
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .causality
+}
+
 #[test]
 fn the_bed_has_its_fixed_port_names() {
     let m = NetworkModel::from_text(&shipped()).unwrap();
     let iface = m.interface();
-    let causality = |name: &str| {
-        iface
-            .vars
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            .causality
-    };
+    let causality = |name: &str| causality_of(&iface, name);
     for name in [
         "p_arterial",
         "p_venous",
@@ -496,9 +499,10 @@ fn a_sympathetic_activity_out_of_range_is_refused_with_its_name() {
     assert!(var.admissible(1.0).is_ok());
     // and the file's gain out of its range names its line
     let at = line_of("sympathetic: {pathway: camp");
+    // a leading 1 makes the fitted gain (0.1-0.5, written as 4.29...e-1) 1.4 or more
     let e = edited(
-        "sympathetic: {pathway: camp, gain: 3",
-        "sympathetic: {pathway: camp, gain: 13",
+        "sympathetic: {pathway: camp, gain: ",
+        "sympathetic: {pathway: camp, gain: 1",
     )
     .err()
     .unwrap();
@@ -516,4 +520,59 @@ fn a_sympathetic_activity_out_of_range_is_refused_with_its_name() {
         e.contains(&format!("line {at}:")) && e.contains("`pkc` or `camp`"),
         "{e}"
     );
+}
+
+#[test]
+fn each_segment_publishes_its_parameters_and_signal_constants_as_the_file_would_set_them() {
+    let m = NetworkModel::from_text(&shipped()).unwrap();
+    let iface = m.interface();
+    let causality = |name: &str| causality_of(&iface, name);
+    for g in ["pial", "precortical", "penetrating"] {
+        for name in [
+            "chi2_k",
+            "n_ac",
+            "k_po2_met",
+            "tau_met",
+            "k_co2",
+            "gain_co2",
+        ] {
+            assert_eq!(causality(&format!("{g}.{name}")), Causality::Parameter);
+        }
+    }
+    // the sympathetic gain only where the file gives the signal
+    assert_eq!(causality("pial.gain_sympathetic"), Causality::Parameter);
+    assert!(!iface
+        .vars
+        .iter()
+        .any(|v| v.name == "penetrating.gain_sympathetic"));
+    // setting them through the FMU is the file edited: a signal's constant and a
+    // parameter of the file's `parameters`, the same steady state bit for bit
+    let k_co2 = 5.2e3; // Pa
+    let chi2_k = 0.65;
+    let tuned = fmu_outputs(
+        92.177,
+        &[("precortical.k_co2", k_co2), ("pial.chi2_k", chi2_k)],
+        &["cbf", "pial.d_mean"],
+    );
+    let text = shipped();
+    // the precortical (second) CO2 map's K, up to its comma
+    let co2 = "co2: {pathway: actin, K: ";
+    let at = text.match_indices(co2).nth(1).unwrap().0 + co2.len();
+    let end = at + text[at..].find(',').unwrap();
+    let mut edited = text.clone();
+    edited.replace_range(at..end, &format!("{k_co2:e}"));
+    let edited = edited.replacen(
+        "      chi2_k: 6.092776661589322e-1",
+        &format!("      chi2_k: {chi2_k:e}"),
+        1,
+    );
+    let mut m = NetworkModel::from_text(&edited).unwrap();
+    let iface = m.interface();
+    let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
+    m.set(&[(var("p_arterial"), 92.177 * MMHG)], false).unwrap();
+    m.build(0.0).unwrap();
+    let mut out = Vec::new();
+    m.get(&[var("cbf"), var("pial.d_mean")], &mut out);
+    assert_eq!(tuned, out);
+    assert_ne!(tuned, fmu_outputs(92.177, &[], &["cbf", "pial.d_mean"]));
 }

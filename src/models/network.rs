@@ -224,8 +224,8 @@ enum Role {
     Pco2Arterial,
     /// The sympathetic nerves' activity the segments with the signal read.
     Sympathetic,
-    /// The gain of segment k's sympathetic signal.
-    SympatheticGain(usize),
+    /// Segment k's tunable parameter j ([`crate::network::Segment::tunables`]).
+    Tunable(usize, usize),
     Output(usize, Port),
 }
 
@@ -474,16 +474,15 @@ fn layout(net: &Network, text: &str) -> Result<Layout, String> {
         );
     }
     for (k, s) in net.segments.iter().enumerate() {
-        let g = &s.signals.sympathetic;
-        if g.enabled {
+        for (j, (v, x)) in s.tunables().into_iter().enumerate() {
             push(
-                format!("{}.gain_sympathetic", s.label),
-                None,
-                format!("Fraction of its pathway's remaining range the sympathetic signal of {} adds at sympathetic = 1", s.label),
+                format!("{}.{}", s.label, v.name),
+                v.unit,
+                format!("{} ({}; the file's value at start)", v.description, s.label),
                 Causality::Parameter,
-                Some(SympatheticParams::GAIN),
-                Some(g.gain),
-                Role::SympatheticGain(k),
+                v.range,
+                Some(x),
+                Role::Tunable(k, j),
             );
         }
         if s.signals.metabolic.enabled && !s.signals.tissue.enabled && net.tissue.is_none() {
@@ -590,8 +589,11 @@ fn layout(net: &Network, text: &str) -> Result<Layout, String> {
             Role::SharedPo2,
         );
     }
-    // the switches are Booleans (pushed as numbers)
+    // the switches are Booleans (pushed as numbers), the tunables of their vessel kind
     for (v, r) in vars.iter_mut().zip(&roles) {
+        if let Role::Tunable(k, j) = *r {
+            v.kind = net.segments[k].tunables()[j].0.kind;
+        }
         if matches!(
             r,
             Role::IcpCompartment(_) | Role::Switch(_) | Role::FromFile(_)
@@ -840,10 +842,12 @@ impl NetworkModel {
         };
         let (metabolic, co2) = (off(Signal::Metabolic), off(Signal::Co2));
         let sympathetic = off(Signal::Sympathetic);
-        for (k, s) in net.segments.iter_mut().enumerate() {
-            if let Some(g) = self.value_where(|r| *r == Role::SympatheticGain(k)) {
-                s.signals.sympathetic.gain = g;
+        for (key, role) in self.layout.roles.iter().enumerate() {
+            if let Role::Tunable(k, j) = *role {
+                net.segments[k].tune(j, self.values[key])?;
             }
+        }
+        for s in &mut net.segments {
             s.signals.metabolic.enabled &= !metabolic;
             s.signals.co2.enabled &= !co2;
             s.signals.sympathetic.enabled &= !sympathetic;

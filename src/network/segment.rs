@@ -106,6 +106,88 @@ impl Segment {
     }
 }
 
+/// The vessel FMU's parameters of each signal a segment's vessels may carry, which a
+/// network FMU publishes per segment (the tissue's are the network's or the bed's whole
+/// tissue, not one vessel's, and stay the file's).
+const SIGNAL_PARAMETERS: [(&str, &[&str]); 4] = [
+    ("shear", &["k_shear", "n_shear", "gain_shear"]),
+    (
+        "metabolic",
+        &["k_po2_met", "n_po2_met", "gain_met", "tau_met"],
+    ),
+    ("co2", &["k_co2", "n_co2", "gain_co2"]),
+    ("sympathetic", &["gain_sympathetic"]),
+];
+
+impl Segment {
+    /// What a network FMU lets a user set in this segment (docs/model-card-network.md §5):
+    /// an `hgo` segment's file `parameters`, then the constants of the signals it carries,
+    /// each the vessel FMU's variable with its value [internal units], in a fixed order.
+    pub fn tunables(&self) -> Vec<(&'static crate::variables::Variable, f64)> {
+        let WallLaw::Hgo { parameters, .. } = &self.wall else {
+            return Vec::new();
+        };
+        let mut out: Vec<_> = parameters
+            .iter()
+            .filter_map(|(name, x)| {
+                let (_, v) = crate::variables::by_name(name)?;
+                Some((v, x / v.si_per_cgs()))
+            })
+            .collect();
+        let mut p = Params::default();
+        self.signals.apply(&mut p, 1.0);
+        let on = [
+            p.shear.enabled,
+            p.metabolic.enabled,
+            p.co2.enabled,
+            p.sympathetic.enabled,
+        ];
+        for ((_, names), on) in SIGNAL_PARAMETERS.iter().zip(on) {
+            for name in names.iter().filter(|_| on) {
+                if let Some((
+                    _,
+                    v @ crate::variables::Variable {
+                        role: crate::variables::Role::Parameter { get, .. },
+                        ..
+                    },
+                )) = crate::variables::by_name(name)
+                {
+                    out.push((v, get(&p)));
+                }
+            }
+        }
+        out
+    }
+
+    /// Set this segment's tunable `j` (of [`Segment::tunables`]) to `x` [internal units].
+    pub fn tune(&mut self, j: usize, x: f64) -> Result<(), String> {
+        let Some(&(v, _)) = self.tunables().get(j) else {
+            return Err(format!("{}: no tunable parameter {j}", self.label));
+        };
+        let crate::variables::Role::Parameter { set, .. } = v.role else {
+            return Err(format!("`{}` is not a parameter of the vessel FMU", v.name));
+        };
+        if let WallLaw::Hgo { parameters, .. } = &mut self.wall {
+            if let Some(entry) = parameters.iter_mut().find(|(n, _)| n == v.name) {
+                entry.1 = x * v.si_per_cgs();
+                return Ok(());
+            }
+        }
+        // a signal's constant: through the vessel's parameters and back into the signals
+        let s = &mut self.signals;
+        let mut p = Params {
+            shear: s.shear,
+            metabolic: s.metabolic,
+            co2: s.co2,
+            sympathetic: s.sympathetic,
+            ..Params::default()
+        };
+        set(&mut p, x);
+        (s.shear, s.metabolic, s.co2, s.sympathetic) = (p.shear, p.metabolic, p.co2, p.sympathetic);
+        Ok(())
+    }
+}
+
 /// The setter and getter of the vessel FMU's parameter `name` (checked when read).
 #[allow(clippy::type_complexity)]
 fn parameter(name: &str) -> Result<(fn(&mut Params, f64), fn(&Params) -> f64), String> {
