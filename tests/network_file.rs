@@ -271,6 +271,17 @@ fn a_wrong_file_is_refused_with_the_line_and_the_reason() {
             &["Young"],
         ),
         (with("L: 0.086", "L: short"), ("label: P", "L:"), &["float"]),
+        // a key that must be there names the vessel's first line (issue 30: was line 0)
+        (
+            with("  - label: d2\n    sn: 2\n", "  - sn: 2\n"),
+            ("Cc: 3.7e-10", "- sn: 2"),
+            &["missing field `label`"],
+        ),
+        (
+            with("    sn: 2\n    tn: 3\n", "    tn: 3\n"),
+            ("label: P", "- label: d1"),
+            &["missing field `sn`"],
+        ),
     ];
     for (text, (after, at), needles) in cases {
         let e = refused(&text);
@@ -282,9 +293,11 @@ fn a_wrong_file_is_refused_with_the_line_and_the_reason() {
             assert!(shown.contains(n), "{n:?} not in {shown:?}");
         }
     }
-    // not YAML at all
+    // not YAML at all: the line the parser stopped at
     let e = refused("network: [\n");
     assert!(!e.reason.is_empty());
+    let e = refused(&BIFURCATION.replace("  - label: P\n", "  - "));
+    assert_eq!(e.line, 4, "{e}");
 }
 
 #[test]

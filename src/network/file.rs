@@ -245,20 +245,64 @@ impl FileError {
 pub fn parse(text: &str) -> Result<NetworkFile, FileError> {
     marked_yaml::from_yaml(0, text).map_err(|e| {
         let (line, reason) = match &e {
-            marked_yaml::FromYamlError::ParseYaml(p) => (0, p.to_string()),
+            marked_yaml::FromYamlError::ParseYaml(p) => {
+                use marked_yaml::LoadError as L;
+                let line = match p {
+                    L::TopLevelMustBeMapping(m)
+                    | L::TopLevelMustBeSequence(m)
+                    | L::UnexpectedAnchor(m)
+                    | L::MappingKeyMustBeScalar(m)
+                    | L::UnexpectedTag(m)
+                    | L::ScanError(m, _) => m.line(),
+                    L::DuplicateKey(d) => d.key.span().start().map_or(0, |m| m.line()),
+                };
+                (line, p.to_string())
+            }
             marked_yaml::FromYamlError::FromNode(n) => {
                 let line = match (n.start_mark(), &**n) {
                     (Some(m), _) => m.line(),
                     // the loader gives an unknown key no position: its first use as a key
                     (None, marked_yaml::Error::UnknownFieldError(key, _, _)) => key_line(text, key),
-                    (None, _) => 0,
+                    // nor a missing key: the line of the mapping that lacks it
+                    (None, _) => n.path().map_or(0, |p| path_line(text, p)),
                 };
-                let path = n.path().map(|p| format!(" (at `{p}`)")).unwrap_or_default();
-                (line, format!("{n}{path}"))
+                // the message starts with serde's path to the key (`network[2].L: ...`)
+                (line, n.to_string())
             }
         };
         FileError::at(line, reason)
     })
+}
+
+/// The line (1-based) of the value at `path` (serde's path to an error: keys joined by
+/// `.`, sequence indices in `[k]`), or of the deepest value on it that the file has; 0 if
+/// the text does not parse.
+fn path_line(text: &str, path: &str) -> usize {
+    let Ok(root) = marked_yaml::parse_yaml(0, text) else {
+        return 0;
+    };
+    let mut node = &root;
+    for part in path.split('.').filter(|p| !p.is_empty()) {
+        let (key, indices) = part.split_once('[').unwrap_or((part, ""));
+        let next = if key.is_empty() {
+            Some(node)
+        } else {
+            node.as_mapping().and_then(|m| m.get_node(key))
+        };
+        let Some(mut next) = next else { break };
+        for index in indices.split('[').map(|i| i.trim_end_matches(']')) {
+            match index
+                .parse()
+                .ok()
+                .and_then(|i| next.as_sequence()?.get_node(i))
+            {
+                Some(item) => next = item,
+                None => break,
+            }
+        }
+        node = next;
+    }
+    node.span().start().map_or(0, |m| m.line())
 }
 
 /// The first line (1-based) on which `key` is a mapping key, 0 if none.
