@@ -6,6 +6,10 @@ blood:
   rho: 1060.0
   mu: 0.004
 
+# with nothing set it starts at the steady state of its inlet's Pin (issue 28 §1)
+solver:
+  initial: steady
+
 network:
   - label: parent
     sn: 1
@@ -16,6 +20,7 @@ network:
     Rlf: 0.000125
     M: 10
     inlet: P
+    Pin: 7999.32
 
   - label: baseline
     sn: 2

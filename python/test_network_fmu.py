@@ -35,6 +35,28 @@ def test_fmpy_validation_finds_no_problem(name, version):
     assert validate_fmu(path(name, version)) == []
 
 
+SHIPPED = sorted(p.stem for p in (ROOT / "networks").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_shipped_network_runs_with_nothing_set(name, version):
+    # issue 28 §1: from its own operating point (a steady or periodic start, or its
+    # inlet file), 50 ms with every input and parameter at its start value; fmpy raises
+    # on a discarded or failed step
+    from fmpy import read_model_description
+    md = read_model_description(path(name, version))
+    outputs = [v.name for v in md.modelVariables if v.causality == "output" and v.name != "time"]
+    r = simulate_fmu(path(name, version), stop_time=0.05, output_interval=0.01, output=outputs)
+    assert r["time"][-1] == pytest.approx(0.05)
+    for n in outputs:
+        assert np.all(np.isfinite(r[n])), n
+    # blood flows in: every inlet's flow is forward at the end
+    inflows = [n for n in outputs if n.endswith(".q_in") or n == "cbf"]
+    first = next(v.name for v in md.modelVariables if v.name in inflows)
+    assert r[first][-1] > 0, (first, r[first][-1])
+
+
 def test_the_shipped_network_files_are_the_masters_descriptions():
     for desc, name in ((nw.bifurcation(), "bifurcation"), (nw.murray_tree(generations=3), "murray_tree")):
         text = (ROOT / "networks" / f"{name}.yaml").read_text()
@@ -121,3 +143,45 @@ def test_the_circle_plays_its_published_inflow_with_nothing_set(version):
     want = np.interp(t % inlet[order, 0][-1], inlet[order, 0], inlet[order, 1])
     assert np.abs(r["Ascendingaorta.q_in"][1:] - want).max() <= 1e-9 * np.abs(want).max()
     assert want.max() > 4e-4  # the systolic peak, about 480 mL/s
+
+
+def test_fmpy_cannot_set_input_derivatives_but_a_master_of_its_own_can():
+    # issue 28 §3: fmpy 0.3.32's simulate_fmu(..., set_input_derivatives=True) fails on
+    # every FMU whose count of continuous inputs given is not nine: its Input class
+    # allocates nine derivatives (`derivatives=(value_type * 9)()`, fmpy/simulation.py)
+    # and assigns the actual count to them. The FMU is not at fault; this test fails
+    # when fmpy is fixed, so that the README's workaround can go.
+    import fmpy
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    assert fmpy.__version__ == "0.3.32", "re-check the README's input-derivative workaround"
+    t = np.array([0.0, 0.1])
+    signal = np.array(list(zip(t, [60 * MMHG] * 2)), dtype=[("time", float), ("parent.p_inlet", float)])
+    with pytest.raises(ValueError, match="same size"):
+        simulate_fmu(path("bifurcation"), stop_time=0.02, input=signal, set_input_derivatives=True)
+    # the workaround (README): set them through FMU2Slave, as examples/cerebral_bed.py's
+    # BedFMU.step does; a ramp with its derivative lands where the finely held one does
+    md = read_model_description(path("bifurcation"))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = extract(path("bifurcation"))
+
+    def run(h, derivatives):
+        s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bifurcation")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        rate = 100 * MMHG  # Pa/s: 60 -> 70 mmHg over 0.1 s
+        for k in range(int(round(0.1 / h))):
+            s.setReal([vr["parent.p_inlet"]], [60 * MMHG + rate * (k * h if derivatives else (k + 1) * h)])
+            if derivatives:
+                s.setRealInputDerivatives([vr["parent.p_inlet"]], [1], [rate])
+            s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+        q = s.getReal([vr["parent.q_in"]])[0]
+        s.terminate()
+        s.freeInstance()
+        return q
+
+    fine, coarse = run(1e-3, False), run(0.05, True)
+    assert coarse == pytest.approx(fine, rel=0.02)
