@@ -10,7 +10,7 @@ mod human_beds;
 #[path = "../examples/circle_of_willis/lines.rs"]
 mod lines;
 
-use self_regulated_vessel::network::engine::Engine;
+use self_regulated_vessel::network::engine::{Engine, STEADY_BUDGET};
 use self_regulated_vessel::network::inlet::Inlet;
 use self_regulated_vessel::network::{Network, Node, Terminal};
 use self_regulated_vessel::params::Params;
@@ -133,7 +133,12 @@ fn at_its_steady_state_mass_the_csf_and_every_tissue_balance() {
     let (node, starlings) = (1, net.starling_nodes());
     let mut e = Engine::new(net.clone(), &Params::default(), 5e-4).unwrap();
     e.at_rest(0.0).unwrap();
-    e.steady(&|n| if n == node { q_mean } else { 0.0 }).unwrap();
+    let iterations = e.steady(&|n| if n == node { q_mean } else { 0.0 }).unwrap();
+    // the steady start's bound leaves a sweep's harder points 4 times the room
+    assert!(
+        iterations <= STEADY_BUDGET / 4,
+        "{iterations} Newton iterations"
+    );
     let skull = e.skull().unwrap().clone();
     // everything that flows in leaves through the outlets, or as CSF absorbed
     let outflow: f64 = net

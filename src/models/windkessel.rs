@@ -13,7 +13,7 @@ use crate::model_description;
 use crate::models::lumped::{self, Role};
 use crate::params::{Numerics, Windkessel};
 use crate::units::{Unit, MMHG};
-use crate::vessel::{Inputs, MAX_SUBSTEPS};
+use crate::vessel::{Inputs, MAX_SUBSTEPS, TINY_RATIO};
 use crate::windkessel::WkHistory;
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -62,6 +62,14 @@ impl WkParams {
 pub struct WkInputs {
     pub p_in: f64,
     pub p_venous: f64,
+}
+
+impl WkInputs {
+    /// No change (the input derivatives' rest).
+    pub const ZERO: WkInputs = WkInputs {
+        p_in: 0.0,
+        p_venous: 0.0,
+    };
 }
 
 impl Default for WkInputs {
@@ -225,10 +233,7 @@ impl Default for WindkesselModel {
         WindkesselModel {
             params: WkParams::default(),
             inputs: WkInputs::default(),
-            rates: WkInputs {
-                p_in: 0.0,
-                p_venous: 0.0,
-            },
+            rates: WkInputs::ZERO,
             solution: None,
         }
     }
@@ -344,6 +349,15 @@ impl Model for WindkesselModel {
             .solution
             .as_mut()
             .expect("the layer steps a built model");
+        // a master's floating-point remainder, shorter than TINY_RATIO of the last step:
+        // P_Z held and the time passed, as the vessel and the network do (their BDF2
+        // would weigh the history by 1/h, and overflow)
+        if h < TINY_RATIO * s.dt_prev.unwrap_or(self.params.dt_max) {
+            s.time += h;
+            self.inputs = end;
+            self.rates = WkInputs::ZERO;
+            return Ok(());
+        }
         let (t0, dt) = (s.time, h / n);
         for k in 1..=n as usize {
             let at = self.inputs.advanced(&self.rates, k as f64 * dt);
@@ -351,10 +365,7 @@ impl Model for WindkesselModel {
         }
         s.time = t0 + h;
         self.inputs = end;
-        self.rates = WkInputs {
-            p_in: 0.0,
-            p_venous: 0.0,
-        };
+        self.rates = WkInputs::ZERO;
         Ok(())
     }
 
@@ -449,6 +460,25 @@ mod tests {
         }
         let want = exact(&m.params, &p0, &m.inputs, 0.1);
         (m.solution.unwrap().hist.x_now - want) / (want - steady_p_z(&m.params, &p0))
+    }
+
+    #[test]
+    fn a_tiny_last_step_holds_p_z_and_lets_the_time_pass() {
+        // found by the model_calls fuzz target: a step of 1.5e-291 s after 6 ms ones
+        // gave P_Z = -inf (1/h in the BDF2 history)
+        let log = Logger::new(crate::fmi::logger::Sink::None, "", false);
+        let mut m = WindkesselModel::default();
+        m.build(0.0).unwrap();
+        m.inputs.p_in = 140.0 * MMHG;
+        m.step(0.006, None, &log, "").unwrap();
+        let held = m.solution.unwrap().hist.x_now;
+        m.inputs.p_in = 560.0 * MMHG;
+        m.step(1.5e-291, None, &log, "").unwrap();
+        let s = m.solution.unwrap();
+        assert_eq!((s.hist.x_now, s.time), (held, 0.006 + 1.5e-291));
+        // and the next regular step is BDF2 over the last regular one, finite
+        m.step(0.006, None, &log, "").unwrap();
+        assert!(m.solution.unwrap().hist.x_now.is_finite());
     }
 
     #[test]

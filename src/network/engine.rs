@@ -18,6 +18,12 @@ use crate::units::Unit;
 use crate::vessel::{Inputs, PortResponse, Signals, State, Vessel};
 use std::collections::BTreeMap;
 
+/// Most Newton iterations of the network a steady start takes in all, its outer
+/// iterations (the tissues' PO₂, the ICP) included: the shipped files take at most 113
+/// (the autoregulated circle of Willis); without a bound a start that cannot converge
+/// would nest 41 × 41 × 40 of them.
+pub const STEADY_BUDGET: usize = 500;
+
 /// Segment `s`'s inputs at the node pressures `p`: its end pressures, its signals and
 /// its external pressure.
 fn ends(s: &Segment, p: &BTreeMap<u32, f64>, signals: Signals, p_ext: f64) -> Inputs {
@@ -654,7 +660,7 @@ impl Engine {
     /// engine then part way: the caller builds it again, as the network model does).
     pub fn steady(&mut self, given: &dyn Fn(u32) -> f64) -> Result<usize, String> {
         if self.net.tissue.is_empty() {
-            return self.steady_skull(given, false);
+            return self.steady_skull(given, false, STEADY_BUDGET);
         }
         // with tissues: the PO₂s at which each tissue is steady for its bed's flow at
         // those PO₂s (the secant method on each, side by side; each evaluation the
@@ -666,7 +672,7 @@ impl Engine {
                 t.po2 = *x;
             }
             e.apply_tissue();
-            total += e.steady_skull(given, warm)?;
+            total += e.steady_skull(given, warm, STEADY_BUDGET.saturating_sub(total))?;
             Ok(e.net
                 .tissue
                 .iter()
@@ -725,15 +731,21 @@ impl Engine {
     }
 
     /// [`Engine::steady`] at the tissue PO₂ as it is: with the intracranial compartment,
-    /// the ICP of the CSF balance too; from the node pressures now if `warm`.
-    fn steady_skull(&mut self, given: &dyn Fn(u32) -> f64, warm: bool) -> Result<usize, String> {
+    /// the ICP of the CSF balance too; from the node pressures now if `warm`; in at most
+    /// `left` Newton iterations of the network.
+    fn steady_skull(
+        &mut self,
+        given: &dyn Fn(u32) -> f64,
+        warm: bool,
+        left: usize,
+    ) -> Result<usize, String> {
         let Some(nodes) = self
             .skull
             .as_ref()
             .filter(|s| s.csf.is_some())
             .map(|s| s.nodes.clone())
         else {
-            let n = self.steady_network(given, warm)?;
+            let n = self.steady_network(given, warm, left)?;
             self.anchor_skull();
             return Ok(n);
         };
@@ -745,7 +757,7 @@ impl Engine {
         let mut f = |e: &mut Engine, icp: &[f64], warm: bool| -> Result<Vec<f64>, String> {
             e.skull.as_mut().expect("a skull").icp = icp[0];
             e.apply_icp();
-            total += e.steady_network(given, warm)?;
+            total += e.steady_network(given, warm, left.saturating_sub(total))?;
             let p_c: Vec<f64> = nodes.iter().map(|n| e.p[n]).collect();
             let p_vs = e.sinus_pressure();
             Ok(vec![
@@ -760,8 +772,13 @@ impl Engine {
     }
 
     /// [`Engine::steady`] at the ICP as it is, from the node pressures now if `warm`
-    /// (a steady state nearby), else from rest.
-    fn steady_network(&mut self, given: &dyn Fn(u32) -> f64, warm: bool) -> Result<usize, String> {
+    /// (a steady state nearby), else from rest; in at most `left` Newton iterations.
+    fn steady_network(
+        &mut self,
+        given: &dyn Fn(u32) -> f64,
+        warm: bool,
+        left: usize,
+    ) -> Result<usize, String> {
         let scale = self
             .net
             .nodes
@@ -798,6 +815,11 @@ impl Engine {
         };
         const MAX_ITER: usize = 40;
         for iter in 1..=MAX_ITER {
+            if iter > left {
+                return Err(format!(
+                    "no steady state within {STEADY_BUDGET} Newton iterations of the network in all (with the tissues' and the ICP's outer iterations)"
+                ));
+            }
             let r = self.steady_responses(&p, 1e-6 * scale)?;
             let next = self.node_pressures(&Bdf::steady(), &r, given)?;
             // a Newton step, at most a tenth of the scale at a node

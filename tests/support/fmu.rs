@@ -250,6 +250,11 @@ impl Fmu {
         unsafe { f::fmi2SetBoolean(self.c, &vr(name), 1, &v) }
     }
 
+    /// An Integer by value reference (of any model).
+    pub fn set_integer_vr(&self, vr: u32, value: i32) -> fmi2Status {
+        unsafe { f::fmi2SetInteger(self.c, &vr, 1, &value) }
+    }
+
     /// A Boolean by value reference (of any model).
     pub fn set_boolean_vr(&self, vr: u32, value: bool) -> fmi2Status {
         let v = value as fmi2Boolean;

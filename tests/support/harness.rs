@@ -111,10 +111,21 @@ impl<'a> Bytes<'a> {
             // the work is linear in these: up to 4 times the default keeps runs short
             return (v.start().unwrap_or(1.0) * (0.25 + 3.75 * (sel - 32) as f64 / 223.0)).round();
         }
+        self.value_of(sel, v.si_range(), v.start())
+    }
+
+    /// A value for a variable of SI range `range` and start value `start` (of any model),
+    /// chosen as [`Bytes::value_for`] does.
+    pub fn value_in(&mut self, range: Option<(f64, f64)>, start: Option<f64>) -> f64 {
+        let sel = self.u8();
+        self.value_of(sel, range, start)
+    }
+
+    fn value_of(&mut self, sel: u8, range: Option<(f64, f64)>, start: Option<f64>) -> f64 {
         match sel {
             0..=31 => SPECIAL[sel as usize % SPECIAL.len()],
             32..=47 => self.raw_f64(),
-            48..=191 => match v.si_range() {
+            48..=191 => match range {
                 Some((lo, hi)) => {
                     // a little beyond either end, too
                     let x = -0.02 + 1.04 * self.u16() as f64 / u16::MAX as f64;
@@ -123,7 +134,7 @@ impl<'a> Bytes<'a> {
                 None => self.raw_f64(),
             },
             _ => {
-                let start = v.start().unwrap_or(1.0);
+                let start = start.unwrap_or(1.0);
                 start * (1.0 + (self.u8() as f64 - 128.0) / 64.0)
             }
         }

@@ -7,6 +7,7 @@ pub mod fmu;
 pub mod fmu3;
 pub mod harness;
 pub mod layer;
+pub mod model_harness;
 pub mod network_harness;
 pub mod xml_tree;
 
