@@ -299,3 +299,36 @@ fn a_c_master_runs_the_packed_fmi3_fmu() {
         assert!(stdout.contains(needle), "`{needle}` not logged:\n{stdout}");
     }
 }
+
+#[test]
+fn the_generic_host_runs_the_other_models_and_a_network_bit_for_bit() {
+    // any_fmu.c: what scripts/memcheck runs under valgrind on every FMU but the vessel
+    let dir = work_dir("any_fmu");
+    let exe = dir.join("any_fmu");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    compile_with(&cc, "any_fmu.c", &exe, &["-g"], &["-ldl", "-lm"]);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
+    for name in ["Windkessel3", "Circulation", "bifurcation", "cerebral_bed"] {
+        let fmu = root.join(format!("{name}.fmu"));
+        assert!(fmu.is_file(), "{} is missing: run fmu-build", fmu.display());
+        let unpacked = unpack(&fmu, &dir.join(name));
+        let out = Command::new(&exe)
+            .arg(&unpacked)
+            .args(["0.2", "0.01"])
+            .output()
+            .expect("run the generic C host");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{name}:\n{stdout}");
+        let got = results(&stdout);
+        for want in [
+            format!("RESULT model {name}"),
+            "RESULT steps 20".into(),
+            "RESULT restore_bitexact 1".into(),
+            "RESULT deserialize_bitexact 1".into(),
+            "RESULT reset_bitexact 1".into(),
+        ] {
+            assert!(got.contains(&want), "{name}: no `{want}` in\n{stdout}");
+        }
+        assert!(stdout.contains("SUMMARY failures=0"), "{name}:\n{stdout}");
+    }
+}
