@@ -277,6 +277,30 @@ def bench(repeat=3):
         print(f"LocalCluster, {workers} worker(s): {len(grid) / took:.1f} points/s")
 
 
+def check_names(fmu, settable, outputs):
+    """Exits with the reason if the FMU lacks one of the names, or cannot set or read it,
+    before any point runs."""
+    import difflib
+    from fmpy import read_model_description
+    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    wrong = []
+    for name in settable:
+        v = variables.get(name)
+        if v is None or v.causality not in ("parameter", "input"):
+            wrong.append((name, "parameter or input", [n for n, x in variables.items()
+                                                        if x.causality in ("parameter", "input")]))
+    for name in outputs:
+        v = variables.get(name)
+        if v is None or v.type != "Real":
+            wrong.append((name, "Real variable", list(variables)))
+    if wrong:
+        lines = [f"{fmu.name} has no {what} called `{name}`"
+                 + (f" (did you mean {', '.join(close)}?)"
+                    if (close := difflib.get_close_matches(name, names, 3)) else "")
+                 for name, what, names in wrong]
+        raise SystemExit("\n".join(lines))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scheduler", help="address of a Dask scheduler (default: a LocalCluster)")
@@ -320,8 +344,10 @@ def main(argv=None):
             if not sep or not name:
                 raise SystemExit(f"--set {t!r}: expected NAME=VALUE")
         fmu = args.fmu
-        grid = box_grid(parse_vary(args.vary), args.samples, fixed)
+        vary = parse_vary(args.vary)
         outputs = args.outputs.split(",") if args.outputs else None
+        check_names(fmu, [v[0] for v in vary] + list(fixed), outputs or [])
+        grid = box_grid(vary, args.samples, fixed)
     from distributed import Client, LocalCluster
     if args.scheduler:
         client = Client(args.scheduler)

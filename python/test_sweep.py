@@ -140,6 +140,10 @@ def test_the_command_line_refuses_what_it_cannot_sweep(tmp_path):
         (["--fmu", str(NETWORK), "--vary", "x=1"], "NAME=LO:HI"),
         (["--fmu", str(NETWORK), "--vary", "x=a:b"], "must be numbers"),
         (["--fmu", str(NETWORK), "--vary", "x=1:2", "--set", "y"], "NAME=VALUE"),
+        (["--fmu", str(NETWORK), "--vary", "parent.p_inlt=1:2"],
+         "did you mean parent.p_inlet"),
+        (["--fmu", str(NETWORK), "--vary", "parent.p_inlet=1:2", "--outputs", "q"],
+         "no Real variable called `q`"),
     ]:
         with pytest.raises(SystemExit, match=needle):
             sweep.main(argv)
