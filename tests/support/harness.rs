@@ -99,6 +99,23 @@ impl<'a> Bytes<'a> {
         u16::from_le_bytes([self.u8(), self.u8()])
     }
 
+    /// The arguments of a setup: (tolerance, start, stop). The start mostly 0, the stop
+    /// none, a little later or a raw double; one setup in four with a tolerance of 1e-2
+    /// to 1e-8 (error control).
+    pub fn experiment(&mut self) -> (Option<f64>, f64, Option<f64>) {
+        let start = if self.u8() < 200 { 0.0 } else { self.raw_f64() };
+        let stop = match self.u8() % 3 {
+            0 => None,
+            1 => Some(start + self.u16() as f64 / 100.0),
+            _ => Some(self.raw_f64()),
+        };
+        let tol = self
+            .u8()
+            .is_multiple_of(4)
+            .then(|| 10f64.powi(-(2 + (self.u8() % 7) as i32)));
+        (tol, start, stop)
+    }
+
     pub fn raw_f64(&mut self) -> f64 {
         f64::from_bits(u64::from_le_bytes(std::array::from_fn(|_| self.u8())))
     }
@@ -255,17 +272,7 @@ fn call_sequence_on<L: Layer>(data: &[u8]) {
         calls += 1;
         match b.u8() % 16 {
             0 => {
-                let start = if b.u8() < 200 { 0.0 } else { b.raw_f64() };
-                let stop = match b.u8() % 3 {
-                    0 => None,
-                    1 => Some(start + b.u16() as f64 / 100.0),
-                    _ => Some(b.raw_f64()),
-                };
-                // one setup in four with a tolerance of 1e-2 to 1e-8 (error control)
-                let tol = b
-                    .u8()
-                    .is_multiple_of(4)
-                    .then(|| 10f64.powi(-(2 + (b.u8() % 7) as i32)));
+                let (tol, start, stop) = b.experiment();
                 if timed_call("setup", || fmu.setup_with(tol, start, stop)) == OK {
                     controlled = tol.is_some();
                 }

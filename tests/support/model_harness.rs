@@ -39,38 +39,48 @@ const CALL: Duration = Duration::from_secs(2);
 /// Longest step the driver takes, in internal steps (longer ones are legitimate, only slow).
 const MOST_SUBSTEPS: f64 = 4_000.0;
 
-/// The shipped network files the driver uses, with their inlet files: (name, text,
-/// [(file as named, text)], init budget in s, per-substep budget in ms). An
-/// initialisation may take the vessel FMU's budget (`harness::INIT_BUDGET`, 5 s) per
-/// active segment: at the ends of the ranges the walls' steady states are slow to find.
-/// The bed's is twice that: at strong CO₂ dilation (`pial.k_co2` = 7 mmHg) its start
-/// takes 10 s (each of its 400 walls' steady states a scan of the reassembled root,
-/// `chemomech::steady::steady_state_reassembled`, where the shipped bed's take 0.9 s).
-const NETWORKS: [(&str, &str, &[(&str, &str)], f64, f64); 3] = [
-    (
-        "bifurcation",
-        include_str!("../../networks/bifurcation.yaml"),
-        &[],
-        15.0,
-        1.0,
-    ),
-    (
-        "circle_of_willis_beds",
-        include_str!("../../networks/circle_of_willis_beds.yaml"),
-        &[(
+/// A shipped network file the driver uses, with its inlet files (the file as named,
+/// its text), and its budgets: a call that may solve the initial state [s], an internal
+/// step [ms].
+struct Shipped {
+    name: &'static str,
+    text: &'static str,
+    inlets: &'static [(&'static str, &'static str)],
+    init: f64,
+    substep: f64,
+}
+
+/// The shipped network files of the driver. An initialisation may take the vessel FMU's
+/// budget (`harness::INIT_BUDGET`, 5 s) per active segment: at the ends of the ranges
+/// the walls' steady states are slow to find. The bed's is twice that: at strong CO₂
+/// dilation (`pial.k_co2` = 7 mmHg) its start takes 10-16 s (about 440 wall steady states,
+/// each a scan for the reassembled root, `chemomech::steady::steady_state_reassembled`),
+/// where the shipped bed's takes 0.9 s (docs/model-card-network.md §1d).
+const NETWORKS: [Shipped; 3] = [
+    Shipped {
+        name: "bifurcation",
+        text: include_str!("../../networks/bifurcation.yaml"),
+        inlets: &[],
+        init: 15.0,
+        substep: 1.0,
+    },
+    Shipped {
+        name: "circle_of_willis_beds",
+        text: include_str!("../../networks/circle_of_willis_beds.yaml"),
+        inlets: &[(
             "../data/alastruey2007/inlet.csv",
             include_str!("../../data/alastruey2007/inlet.csv"),
         )],
-        30.0,
-        5.0,
-    ),
-    (
-        "cerebral_bed",
-        include_str!("../../networks/cerebral_bed.yaml"),
-        &[],
-        30.0,
-        2.0,
-    ),
+        init: 30.0,
+        substep: 5.0,
+    },
+    Shipped {
+        name: "cerebral_bed",
+        text: include_str!("../../networks/cerebral_bed.yaml"),
+        inlets: &[],
+        init: 30.0,
+        substep: 2.0,
+    },
 ];
 
 /// The subjects, built once per process: the two lumped models of the registry, then
@@ -97,17 +107,17 @@ pub fn subjects() -> &'static [Subject] {
                 }
             })
             .collect();
-        all.extend(NETWORKS.iter().map(|&(name, text, inlets, init, sub)| {
-            let dir = resources(name, text, inlets);
+        all.extend(NETWORKS.iter().map(|n| {
+            let dir = resources(n.name, n.text, n.inlets);
             let model = network::NetworkModel::from_resources(&dir).expect("a shipped network");
             let interface = model.interface();
             Subject {
-                name,
+                name: n.name,
                 token: interface.token(Api::Fmi2).to_string(),
                 uri: format!("file://{}", dir.display()),
                 vars: interface.vars.clone(),
-                init_budget: Duration::from_secs_f64(init),
-                substep_budget: Duration::from_secs_f64(sub * 1e-3),
+                init_budget: Duration::from_secs_f64(n.init),
+                substep_budget: Duration::from_secs_f64(n.substep * 1e-3),
             }
         }));
         all
@@ -208,16 +218,7 @@ fn calls_on(subject: &Subject, b: &mut Bytes) {
         calls += 1;
         match b.u8() % 14 {
             0 => {
-                let start = if b.u8() < 200 { 0.0 } else { b.raw_f64() };
-                let stop = match b.u8() % 3 {
-                    0 => None,
-                    1 => Some(start + b.u16() as f64 / 100.0),
-                    _ => Some(b.raw_f64()),
-                };
-                let tol = b
-                    .u8()
-                    .is_multiple_of(4)
-                    .then(|| 10f64.powi(-((b.u8() % 9) as i32)));
+                let (tol, start, stop) = b.experiment();
                 let s = timed("setup", CALL, || fmu.setup_with(tol, start, stop));
                 checked(&fmu, logging, "SetupExperiment", s);
             }
