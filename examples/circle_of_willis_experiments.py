@@ -16,7 +16,8 @@ share of the first taken back) and draws docs/figures/circle_of_willis_experimen
     .venv/bin/python examples/circle_of_willis_experiments.py [--quick]
 
 (--quick: 40 beats after the steps instead of 150; --plot: the figure again from the
-last run's target/network/circle_of_willis_experiments.npy.)
+last run's target/network/circle_of_willis_experiments.npy; --occlusions: only the left
+ICA occluded in each variant, the territories' flows as shares of the intact circle's.)
 """
 
 import csv
@@ -32,6 +33,15 @@ EFFERENT = ["L-ACA-A2", "R-ACA-A2", "L-MCA", "R-MCA", "L-PCA-P2", "R-PCA-P2"]
 COMMUNICATING = ["ACoA", "L-PCoA", "R-PCoA"]
 ANATOMY = {"intact": [], "left ICA occluded": ["L-int-carotidI"], "no left A1": ["L-ACAA1"],
            "no left P1 (fetal PCA)": ["L-PCAP1"], "no left PCoA": ["L-PCoA"]}
+# the left ICA occluded in each variant: which one least supports the territories
+# (Alastruey et al. 2008 name the contralateral A1's absence; 2007 the ACoA as the
+# critical collateral)
+OCCLUDED = {"complete": ["L-int-carotidI"],
+            "no right A1 (contralateral)": ["L-int-carotidI", "R-ACAA1"],
+            "no left A1 (ipsilateral)": ["L-int-carotidI", "L-ACAA1"],
+            "no ACoA": ["L-int-carotidI", "ACoA"],
+            "no left PCoA": ["L-int-carotidI", "L-PCoA"],
+            "no PCoA": ["L-int-carotidI", "L-PCoA", "R-PCoA"]}
 BEDS = {"autoregulated beds": ["--autoregulated"], "Windkessels": []}
 SETTLE = 12  # beats from the steady state before reading or stepping
 
@@ -77,7 +87,26 @@ def restoration(cbf):
     return peak, change[-1], 1.0 - change[-1] / peak
 
 
+def occlusions():
+    """The left ICA occluded in each variant of OCCLUDED: the territories' flows against
+    the intact circle's, as a table."""
+    print("| left ICA occluded, variant | outlets | " + " | ".join(EFFERENT)
+          + " | six | " + " | ".join(COMMUNICATING) + " [mL/s] |")
+    print("|---" * (3 + len(EFFERENT) + len(COMMUNICATING)) + "|")
+    for bed, flags in BEDS.items():
+        intact = anatomy(flags, [])
+        for label, removed in OCCLUDED.items():
+            q = anatomy(flags, removed)
+            share = sum(q[a] for a in EFFERENT) / sum(intact[a] for a in EFFERENT)
+            print(f"| {label} | {bed} | "
+                  + " | ".join(f"{100 * q[a] / intact[a]:.1f} %" for a in EFFERENT)
+                  + f" | {100 * share:.1f} % | " + " | ".join(f"{q[a]:+.3f}" for a in COMMUNICATING)
+                  + " |", flush=True)
+
+
 def main():
+    if "--occlusions" in sys.argv[1:]:
+        return occlusions()
     beats = 40 if "--quick" in sys.argv[1:] else 150
     saved = OUT / "circle_of_willis_experiments.npy"
     if "--plot" in sys.argv[1:]:
