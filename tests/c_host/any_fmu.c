@@ -54,7 +54,7 @@ static void init(fmi2Component c) {
 }
 
 int main(int argc, char **argv) {
-    char path[4096], resources[4200], guid[128], identifier[256];
+    char path[4400], dir[4096], resources[4400], guid[128], identifier[256];
     const char *cs;
     void *lib;
     Env env;
@@ -69,11 +69,16 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: %s <unpacked FMU directory> <stop time> <step>\n", argv[0]);
         return 2;
     }
+    /* the resources' URI needs the absolute path */
+    if (!realpath(argv[1], dir)) {
+        printf("FAIL: no folder %s\n", argv[1]);
+        return 2;
+    }
     stop = strtod(argv[2], NULL);
     h = strtod(argv[3], NULL);
     n = (long)(stop / h + 0.5);
     half = n / 2;
-    snprintf(path, sizeof path, "%s/modelDescription.xml", argv[1]);
+    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
     xml = read_file(path);
     cs = xml ? strstr(xml, "<CoSimulation") : NULL;
     if (!xml || !cs ||
@@ -85,24 +90,23 @@ int main(int argc, char **argv) {
     }
     read_outputs();
     printf("RESULT model %s\nRESULT outputs %zu\nRESULT steps %ld\n", identifier, n_out, n);
-    lib = load_fmi2(argv[1], identifier);
+    lib = load_fmi2(dir, identifier);
     if (!lib) return failures ? 1 : 2;
     first = calloc(n_out, sizeof *first);
     a = calloc(n_out, sizeof *a);
     b = calloc(n_out, sizeof *b);
     d = calloc(n_out, sizeof *d);
     memset(&env, 0, sizeof env);
-    {
-        fmi2CallbackFunctions functions = {logger, calloc, free, NULL, &env};
-        snprintf(resources, sizeof resources, "file://%s/resources", argv[1]);
-        c = fmi.Instantiate("any", fmi2CoSimulation, "{not-this-fmu}", resources, &functions,
-                            fmi2False, fmi2False);
-        CHECK(c == NULL, "instantiated with a wrong GUID");
-        if (c) fmi.FreeInstance(c);
-        c = fmi.Instantiate("any", fmi2CoSimulation, guid, resources, &functions, fmi2False,
-                            fmi2False);
-        CHECK(c != NULL, "instantiation failed: %s", env.last);
-        if (!c) return 1;
+    fmi2CallbackFunctions functions = {logger, calloc, free, NULL, &env};
+    snprintf(resources, sizeof resources, "file://%s/resources", dir);
+    c = fmi.Instantiate("any", fmi2CoSimulation, "{not-this-fmu}", resources, &functions,
+                        fmi2False, fmi2False);
+    CHECK(c == NULL, "instantiated with a wrong GUID");
+    if (c) fmi.FreeInstance(c);
+    c = fmi.Instantiate("any", fmi2CoSimulation, guid, resources, &functions, fmi2False,
+                        fmi2False);
+    CHECK(c != NULL, "instantiation failed: %s", env.last);
+    if (c) {
         init(c);
         run(c, 0.0, h, 1, first);
         t_half = run(c, h, h, half - 1, a);

@@ -273,7 +273,7 @@ static void *resolve(void *lib, const char *name) {
 /* dlopens binaries/<platform>/<identifier><suffix> of the unpacked FMU `dir` and resolves
  * every common and Co-Simulation function (NULL, with a FAIL line, if it cannot). */
 static void *load_fmi2(const char *dir, const char *identifier) {
-    char path[4096];
+    char path[4500];
     void *lib;
     size_t i;
     snprintf(path, sizeof path, "%s/binaries/" PLATFORM "/%s" LIBRARY_SUFFIX, dir, identifier);
