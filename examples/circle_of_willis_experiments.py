@@ -39,9 +39,7 @@ ANATOMY = {"intact": [], "left ICA occluded": ["L-int-carotidI"], "no left A1": 
 OCCLUDED = {"complete": ["L-int-carotidI"],
             "no right A1 (contralateral)": ["L-int-carotidI", "R-ACAA1"],
             "no left A1 (ipsilateral)": ["L-int-carotidI", "L-ACAA1"],
-            "no ACoA": ["L-int-carotidI", "ACoA"],
-            "no left PCoA": ["L-int-carotidI", "L-PCoA"],
-            "no PCoA": ["L-int-carotidI", "L-PCoA", "R-PCoA"]}
+            "no ACoA": ["L-int-carotidI", "ACoA"]}
 BEDS = {"autoregulated beds": ["--autoregulated"], "Windkessels": []}
 SETTLE = 12  # beats from the steady state before reading or stepping
 
