@@ -9,7 +9,8 @@
  *   deserializes it, reruns the second half from both copies bit for bit, resets and
  *   initialises again (the first step's outputs bit for bit), terminates and frees.
  *
- * Usage: any_fmu <unpacked FMU directory> <stop time> <step>
+ * Usage: any_fmu <unpacked FMU directory> <stop time> <step> [--no-reset]
+ * (--no-reset: one initialisation only, for an FMU whose start is slow under valgrind)
  * Prints "LOG ..." for every logger callback, "RESULT key value" lines, "FAIL ..." for
  * each failed check, and "SUMMARY failures=N messages=M"; exits 0 only if all passed.
  */
@@ -65,8 +66,9 @@ int main(int argc, char **argv) {
     size_t size = 0;
     fmi2Byte *bytes;
 
-    if (argc != 4) {
-        fprintf(stderr, "usage: %s <unpacked FMU directory> <stop time> <step>\n", argv[0]);
+    if (argc != 4 && !(argc == 5 && strcmp(argv[4], "--no-reset") == 0)) {
+        fprintf(stderr, "usage: %s <unpacked FMU directory> <stop time> <step> [--no-reset]\n",
+                argv[0]);
         return 2;
     }
     /* the resources' URI needs the absolute path */
@@ -128,12 +130,14 @@ int main(int argc, char **argv) {
         EXPECT(fmi.FreeFMUstate(c, &s), fmi2OK);
         EXPECT(fmi.FreeFMUstate(c, &s2), fmi2OK);
         EXPECT(fmi.Terminate(c), fmi2OK);
-        EXPECT(fmi.Reset(c), fmi2OK);
-        init(c);
-        run(c, 0.0, h, 1, d);
-        printf("RESULT reset_bitexact %d\n", memcmp(first, d, n_out * sizeof *d) == 0);
-        CHECK(memcmp(first, d, n_out * sizeof *d) == 0, "first step after reset differs");
-        EXPECT(fmi.Terminate(c), fmi2OK);
+        if (argc == 4) {
+            EXPECT(fmi.Reset(c), fmi2OK);
+            init(c);
+            run(c, 0.0, h, 1, d);
+            printf("RESULT reset_bitexact %d\n", memcmp(first, d, n_out * sizeof *d) == 0);
+            CHECK(memcmp(first, d, n_out * sizeof *d) == 0, "first step after reset differs");
+            EXPECT(fmi.Terminate(c), fmi2OK);
+        }
         fmi.FreeInstance(c);
         printf("RESULT end_time %.17g\n", t);
     }
