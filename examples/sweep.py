@@ -10,7 +10,8 @@ hypercube of its parameters and inputs.
     .venv/bin/python examples/sweep.py --fmu target/fmu/cerebral_bed.fmu \
         --vary p_arterial=8000:16000:5 --outputs cbf,icp --stop-time 1 --step 0.01
     .venv/bin/python examples/sweep.py --fmu target/fmu/circle_of_willis_autoregulated.fmu \
-        --vary L-MCA.bed.pial.n_parallel=0.5:2 --samples 100 --outputs ... --stop-time 2
+        --vary p_co2_arterial=4000:6700 --vary sympathetic=0:1 --samples 100 \
+        --outputs L-MCA.pial.q_in,L-ACA-A2.penetrating.icp --stop-time 1 --step 0.01
 
 Every task initialises one FMU instance at its point (the values set in initialization
 mode: a network or the vessel starts at its steady state for them), simulates to
