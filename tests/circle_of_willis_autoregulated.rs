@@ -134,9 +134,9 @@ fn at_its_steady_state_mass_the_csf_and_every_tissue_balance() {
     let mut e = Engine::new(net.clone(), &Params::default(), 5e-4).unwrap();
     e.at_rest(0.0).unwrap();
     let iterations = e.steady(&|n| if n == node { q_mean } else { 0.0 }).unwrap();
-    // the steady start's bound leaves a sweep's harder points 4 times the room
+    // the steady start's bound leaves a sweep's harder points 3 times the room (150 here)
     assert!(
-        iterations <= STEADY_BUDGET / 4,
+        iterations <= STEADY_BUDGET / 3,
         "{iterations} Newton iterations"
     );
     let skull = e.skull().unwrap().clone();

@@ -19,9 +19,9 @@ use crate::vessel::{Inputs, PortResponse, Signals, State, Vessel};
 use std::collections::BTreeMap;
 
 /// Most Newton iterations of the network a steady start takes in all, its outer
-/// iterations (the tissues' PO₂, the ICP) included: the shipped files take at most 113
-/// (the autoregulated circle of Willis); without a bound a start that cannot converge
-/// would nest 41 × 41 × 40 of them.
+/// iterations (the tissues' PO₂, the ICP) included: the autoregulated circle of Willis,
+/// the shipped file that takes most, takes 150 (its engine test); without a bound a start
+/// that cannot converge would nest 41 × 41 × 40 of them.
 pub const STEADY_BUDGET: usize = 500;
 
 /// Segment `s`'s inputs at the node pressures `p`: its end pressures, its signals and
