@@ -39,11 +39,6 @@ const DT_MAX: f64 = 1e-4;
 /// Admissible given flows at an inlet [cm³/s]: ±10 L/s.
 const FLOW: Range = Range::new(-1e4, 1e4, "−10 to 10 L/s");
 
-/// Steps shorter than this fraction of the last internal step let the time pass without
-/// a solve (the state held: an error below 10⁻³ of one step's change; the vessel's
-/// [`crate::vessel::TINY_RATIO`], for a master's floating-point last step).
-const TINY: f64 = crate::vessel::TINY_RATIO;
-
 /// What a segment's output reports.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Port {
@@ -997,7 +992,9 @@ impl NetworkModel {
         let mut t = 0.0;
         loop {
             let rest = h - t;
-            if rest < TINY * engine.dt_prev().unwrap_or(dt_max) {
+            // a master's floating-point last step: the state held (an error below 10⁻³
+            // of one step's change)
+            if crate::vessel::tiny_after(rest, engine.dt_prev(), dt_max) {
                 engine.hold(rest);
                 return Ok(());
             }
@@ -1194,8 +1191,9 @@ impl Model for NetworkModel {
 
     /// Internal steps of ⌈h/dt_max⌉ equal parts, growing by at most
     /// [`MAX_STEP_RATIO`] from a short step before them (variable-step BDF2 stays
-    /// zero-stable); a step shorter than [`TINY`] of the last lets the time pass. On
-    /// error the network is as before the call.
+    /// zero-stable); a step shorter than [`crate::vessel::TINY_RATIO`] of the last lets
+    /// the time pass ([`crate::vessel::tiny_after`]). On error the network is as before
+    /// the call.
     fn step(&mut self, h: f64, _: Option<f64>, _: &Logger, _: &str) -> Result<(), String> {
         let dt_max = self.value(Role::DtMax);
         let parts = |rest: f64| (rest / dt_max * (1.0 - 1e-12)).ceil().max(1.0);

@@ -13,7 +13,7 @@ use crate::model_description;
 use crate::models::lumped::{self, Role};
 use crate::params::{Numerics, Windkessel};
 use crate::units::{Unit, MMHG};
-use crate::vessel::{Inputs, MAX_SUBSTEPS, TINY_RATIO};
+use crate::vessel::{tiny_after, Inputs, MAX_SUBSTEPS};
 use crate::windkessel::WkHistory;
 use serde::{Deserialize, Serialize};
 use std::any::Any;
@@ -349,10 +349,9 @@ impl Model for WindkesselModel {
             .solution
             .as_mut()
             .expect("the layer steps a built model");
-        // a master's floating-point remainder, shorter than TINY_RATIO of the last step:
-        // P_Z held and the time passed, as the vessel and the network do (their BDF2
-        // would weigh the history by 1/h, and overflow)
-        if h < TINY_RATIO * s.dt_prev.unwrap_or(self.params.dt_max) {
+        // a master's floating-point remainder: P_Z held and the time passed, as the
+        // vessel and the network do (BDF2 would weigh the history by 1/h, and overflow)
+        if tiny_after(h, s.dt_prev, self.params.dt_max) {
             s.time += h;
             self.inputs = end;
             self.rates = WkInputs::ZERO;

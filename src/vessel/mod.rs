@@ -43,7 +43,7 @@ pub use adaptive::{StepStats, MIN_DT};
 pub use outputs::Outputs;
 pub use port::PortResponse;
 pub use state::{Inputs, Signals, State};
-pub use transient::{SHORT_RATIO, TINY_RATIO};
+pub use transient::{tiny_after, SHORT_RATIO, TINY_RATIO};
 
 pub use steady::{MAX_CONTINUATION_SUBSTEPS, MAX_STEADY_ITERATIONS, STEADY_EVALUATIONS_PER_NODE};
 

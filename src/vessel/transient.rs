@@ -424,6 +424,13 @@ impl Vessel {
 /// than this fraction of that step ([`Vessel::is_tiny`]).
 pub const TINY_RATIO: f64 = 1e-3;
 
+/// Whether a step of `h` is tiny for a model that keeps no merged time (the network, the
+/// Windkessel): shorter than [`TINY_RATIO`] of its last step (of `dt_max` before the
+/// first). Such a step holds the state and lets the time pass.
+pub fn tiny_after(h: f64, dt_prev: Option<f64>, dt_max: f64) -> bool {
+    h < TINY_RATIO * dt_prev.unwrap_or(dt_max)
+}
+
 /// Short steps, likewise, are shorter than this fraction ([`Vessel::is_short`]): the
 /// regular step after one as long as the one before would have a ratio above 1 + √2.
 pub const SHORT_RATIO: f64 = std::f64::consts::SQRT_2 - 1.0;
