@@ -89,18 +89,18 @@ const NETWORKS: [Shipped; 3] = [
 pub fn subjects() -> &'static [Subject] {
     static ALL: OnceLock<Vec<Subject>> = OnceLock::new();
     ALL.get_or_init(|| {
-        let mut all: Vec<Subject> = ["Windkessel3", "Circulation"]
+        let lumped = [
+            ("Windkessel3", models::windkessel::token(Api::Fmi2)),
+            ("Circulation", models::circulation::token(Api::Fmi2)),
+        ];
+        let mut all: Vec<Subject> = lumped
             .into_iter()
-            .map(|name| {
-                let token = models::tokens(Api::Fmi2)
-                    .split(", ")
-                    .find_map(|e| e.strip_prefix(&format!("{name} ")).map(String::from))
-                    .expect("a model of the registry");
-                let model = models::by_token(Api::Fmi2, &token).expect("built");
+            .map(|(name, token)| {
+                let model = models::by_token(Api::Fmi2, token).expect("built");
                 Subject {
                     name,
                     vars: model.interface().vars.clone(),
-                    token,
+                    token: token.into(),
                     uri: "file:///nonexistent".into(),
                     init_budget: Duration::from_secs(1),
                     substep_budget: Duration::from_micros(50),
