@@ -155,8 +155,22 @@ const LAMBDA_SCAN: (f64, f64, usize) = (0.25, 4.0, 750);
 pub fn steady_state_reassembled<F: FnMut(f64, f64) -> f64>(
     p: &ChemoParams,
     inp: &ActiveInputs,
-    mut wall_residual: F,
+    wall_residual: F,
 ) -> Result<SteadyActive, String> {
+    steady_state_reassembled_near(p, inp, wall_residual, None).map(|(st, _)| st)
+}
+
+/// [`steady_state_reassembled`], also returning the scan index i of the bracket's upper
+/// end. With `hint`, the index of a nearby solve (a previous iterate), only the points
+/// i − 3 … i + 2 are scanned first, in the same order, and bisected the same way: the same
+/// root to the bit whenever no change of sign lies below that window, at about a hundredth
+/// of the full scan's work; the caller confirms the converged state with a full scan.
+pub fn steady_state_reassembled_near<F: FnMut(f64, f64) -> f64>(
+    p: &ChemoParams,
+    inp: &ActiveInputs,
+    mut wall_residual: F,
+    hint: Option<usize>,
+) -> Result<(SteadyActive, usize), String> {
     let rho = p.reassembly_rate(inp.n_amp);
     if rho <= 0.0 {
         return Err("steady_state_reassembled: no lattice reassembly (n_detached = 0)".into());
@@ -184,24 +198,31 @@ pub fn steady_state_reassembled<F: FnMut(f64, f64) -> f64>(
         r.is_finite().then_some(r)
     };
     let (lo, hi, n) = LAMBDA_SCAN;
-    let mut prev: Option<(f64, f64)> = None;
-    let mut bracket = None;
-    for i in 0..=n {
-        let lambda = lo + (hi - lo) * i as f64 / n as f64;
-        let gl = g(lambda);
-        if let (Some((la, ga)), Some(gb)) = (prev, gl) {
-            if ga <= 0.0 && gb > 0.0 {
-                bracket = Some((la, lambda));
-                break;
+    // the first change from <= 0 to > 0 between consecutive defined points of `points`
+    let mut scan = |points: std::ops::RangeInclusive<usize>| {
+        let mut prev: Option<(f64, f64)> = None;
+        for i in points {
+            let lambda = lo + (hi - lo) * i as f64 / n as f64;
+            let gl = g(lambda);
+            if let (Some((la, ga)), Some(gb)) = (prev, gl) {
+                if ga <= 0.0 && gb > 0.0 {
+                    return Some((la, lambda, i));
+                }
             }
+            prev = gl.map(|v| (lambda, v));
         }
-        prev = gl.map(|v| (lambda, v));
-    }
-    let (a, b) = bracket.ok_or("steady_state_reassembled: no root")?;
+        None
+    };
+    let window = hint
+        .filter(|c| (1..=n).contains(c))
+        .and_then(|c| scan(c.saturating_sub(3)..=(c + 2).min(n)));
+    let (a, b, cell) = window
+        .or_else(|| scan(0..=n))
+        .ok_or("steady_state_reassembled: no root")?;
     let lambda = bisect(&mut g, a, b, "steady_state_reassembled")?;
     let u = sliding_at(lambda).ok_or("steady_state_reassembled: sliding not stable")?;
     let sigma = active_cauchy(p, lambda, u, inp);
-    Ok(SteadyActive { u, lambda, sigma })
+    Ok((SteadyActive { u, lambda, sigma }, cell))
 }
 
 /// Bisection of `g` between `a` and `b`, where it changes sign, to 10⁻¹⁵ (relative).

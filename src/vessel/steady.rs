@@ -32,9 +32,17 @@ struct SteadyWalls {
     sliding: Vec<SlidingState>,
     /// The signalling states (one in inlet tone mode).
     xi: Vec<signalling::State>,
-    /// The scan cell of each node's active root ([`chemomech::steady_state_near`]; None
-    /// without one).
-    cells: Vec<Option<usize>>,
+    /// Where each node's root was found (None: the tone-lost root or no active stress).
+    cells: Vec<Option<RootCell>>,
+}
+
+/// The scan cell of a node's steady root, a warm start's hint for the next iterate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RootCell {
+    /// The active root's ([`chemomech::steady_state_near`]).
+    Active(usize),
+    /// The reassembled root's ([`chemomech::steady_state_reassembled_near`]).
+    Reassembled(usize),
 }
 
 impl Vessel {
@@ -53,9 +61,9 @@ impl Vessel {
         p: f64,
         guess: f64,
         inputs: ActiveInputs,
-        hint: Option<usize>,
+        hint: Option<RootCell>,
         work: &Cell<u64>,
-    ) -> Result<(WallState, SlidingState, Option<usize>), VesselError> {
+    ) -> Result<(WallState, SlidingState, Option<RootCell>), VesselError> {
         let chemo: &ChemoParams = &self.params.chemo;
         if chemomech::steady_at_sliding(chemo, chemo.u_opt, &inputs).is_none() {
             let w = self.solve_wall(node, p, guess)?;
@@ -68,17 +76,29 @@ impl Vessel {
                 None => f64::NAN,
             }
         };
-        let (st, cell) = chemomech::steady_state_near(chemo, &inputs, residual, hint)
-            .map(|(st, cell)| (st, Some(cell)))
-            .or_else(|_| {
-                chemomech::steady_state_tone_lost(chemo, &inputs, residual).map(|st| (st, None))
-            })
-            .or_else(|lost| {
-                chemomech::steady_state_reassembled(chemo, &inputs, residual)
-                    .map(|st| (st, None))
-                    .map_err(|e| format!("{lost}; {e}"))
-            })
-            .map_err(|reason| VesselError::Active { node, reason })?;
+        let reassembled = |hint| {
+            chemomech::steady_state_reassembled_near(chemo, &inputs, residual, hint)
+                .map(|(st, c)| (st, Some(RootCell::Reassembled(c))))
+        };
+        // a reassembled root near the last one skips the searches for the other two
+        let warm = match hint {
+            Some(RootCell::Reassembled(c)) => reassembled(Some(c)).ok(),
+            _ => None,
+        };
+        let active_hint = match hint {
+            Some(RootCell::Active(c)) => Some(c),
+            _ => None,
+        };
+        let (st, cell) = match warm {
+            Some(found) => found,
+            None => chemomech::steady_state_near(chemo, &inputs, residual, active_hint)
+                .map(|(st, cell)| (st, Some(RootCell::Active(cell))))
+                .or_else(|_| {
+                    chemomech::steady_state_tone_lost(chemo, &inputs, residual).map(|st| (st, None))
+                })
+                .or_else(|lost| reassembled(None).map_err(|e| format!("{lost}; {e}")))
+                .map_err(|reason| VesselError::Active { node, reason })?,
+        };
         let ri = self
             .wall
             .inner_radius_of_lambda(st.lambda)
@@ -130,7 +150,7 @@ impl Vessel {
         q: &[f64],
         inputs: &Inputs,
         guess: &[f64],
-        hints: &[Option<usize>],
+        hints: &[Option<RootCell>],
         work: &Cell<u64>,
     ) -> Result<SteadyWalls, VesselError> {
         let xi = self.steady_signalling(p, q, guess, inputs);
@@ -500,5 +520,34 @@ mod tests {
             let (fine, coarse) = (flow(1000), flow(10));
             assert!((fine - coarse).abs() <= 1e-6 * coarse, "{fine} vs {coarse}");
         }
+    }
+
+    #[test]
+    fn a_warm_reassembled_root_is_the_full_searches_root_at_a_fraction_of_the_work() {
+        // at low pressure almost no bridges are attached and the node's root is the
+        // reassembled one, reached after the active and tone-lost searches fail; a hint
+        // from a nearby solve finds the same root to the bit with far fewer evaluations
+        let v = Vessel::new(Params::default()).unwrap();
+        let at = |p_mmhg: f64, hint: Option<RootCell>| {
+            let p = mmhg(p_mmhg);
+            let xi = v.net.steady_state(p, Default::default());
+            let work = Cell::new(0);
+            let r0 = v.state.r_inner[0];
+            let (w, sl, cell) = v
+                .steady_node(0, p, r0, v.active_inputs(&xi), hint, &work)
+                .expect("steady node");
+            (w.r_inner, sl, cell, work.get())
+        };
+        let low = (1..=40)
+            .map(|k| 0.5 * k as f64)
+            .find(|&p| matches!(at(p, None).2, Some(RootCell::Reassembled(_))))
+            .expect("a reassembled root at low pressure");
+        let (r_cold, sl_cold, cell_cold, work_cold) = at(low + 0.1, None);
+        let (r_warm, sl_warm, cell_warm, work_warm) = at(low + 0.1, at(low, None).2);
+        assert_eq!((r_warm, sl_warm, cell_warm), (r_cold, sl_cold, cell_cold));
+        assert!(
+            work_warm * 10 < work_cold,
+            "{work_warm} vs {work_cold} evaluations at {low} mmHg"
+        );
     }
 }

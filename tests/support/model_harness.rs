@@ -53,9 +53,9 @@ struct Shipped {
 /// The shipped network files of the driver. An initialisation may take the vessel FMU's
 /// budget (`harness::INIT_BUDGET`, 5 s) per active segment: at the ends of the ranges
 /// the walls' steady states are slow to find. The bed's is twice that: at strong CO₂
-/// dilation (`pial.k_co2` = 7 mmHg) its start takes 10-16 s (about 440 wall steady states,
-/// each a scan for the reassembled root, `chemomech::steady::steady_state_reassembled`),
-/// where the shipped bed's takes 0.9 s (docs/model-card-network.md §1d).
+/// dilation (`pial.k_co2` = 7 mmHg) its start takes about 4 s (14 s before the reassembled
+/// root's warm start; about 440 vessel steady states on that root), where the shipped
+/// bed's takes 0.9 s (docs/model-card-network.md §1d).
 const NETWORKS: [Shipped; 3] = [
     Shipped {
         name: "bifurcation",
