@@ -155,3 +155,28 @@ def test_the_shipped_bed_meets_the_data_its_signals_were_fitted_to_in_it():
     hypoxia, reactivity = f.responses(f.shipped())
     assert hypoxia - 1.0 == pytest.approx(0.154, rel=5e-3)
     assert reactivity == pytest.approx(3.65, rel=5e-3)
+
+
+def test_the_generations_have_no_dilatory_reserve_left_at_map_40():
+    """Model card §7m (examples/bed_tone_reserve.py): at MAP 40 every generation sits on
+    the passive curve of its preset (tone within 1 % of none), and at MAP 100 the
+    arterioles keep under a third of the tone the preset has in vitro at the same pressure:
+    the signals take the rest. The passive diameters come from the vessel FMU's own
+    Ca²⁺-free wall, so the comparison is one model against itself."""
+    import bed_tone_reserve as r
+
+    vessel, preset = r.SteadyVessel(), r.read_ssv_typed(r.PRESET)
+
+    def tone(g, state, passive_only):
+        p_tm, d = state[g]
+        d_p = r.SIZE[g] / r.D_REF * vessel.steady(preset, p_tm, passive=True)["d_um"]
+        if passive_only:
+            return 1 - d / d_p
+        d_vitro = r.SIZE[g] / r.D_REF * vessel.steady(preset, p_tm)["d_um"]
+        return (1 - d / d_p) / (1 - d_vitro / d_p)
+
+    states = r.bed_states(maps=(40.0, 100.0))
+    for g in r.SIZE:
+        assert abs(tone(g, states[40.0], True)) < 0.01, g
+    for g in ("precortical", "penetrating"):
+        assert tone(g, states[100.0], False) < 1 / 3, g

@@ -1,0 +1,109 @@
+"""The cerebral bed's dilatory reserve by generation, against the tone the cats' dilations
+need (issue 27 §3; docs/model-card-network.md §7m).
+
+At each MAP, each generation's steady diameter in the bed FMU (every mechanism on, the
+whole-body loop's venous pressure) against its passive diameter at the same mean
+transmural pressure ((p_in + p_out)/2 − ICP): the vessel FMU's Ca²⁺-free wall of the same
+preset (`presets/fitted/golding_1998_rat_mca.ssv`), scaled to the generation (its
+diameter at 50 mmHg over the preset's, 204.1 µm: the wall's relative curves do not depend
+on its size). The tone is 1 − d/d_passive; "in vitro" is the preset's own tone at that
+pressure, without flow or signals.
+
+Then the tone at MAP 100 that each dilation of `data/pial_calibre_responses.csv` needs if
+the vessel is passive at the low pressure (as the bed's are, below): d_passive(P_low) /
+d_passive(P_100) / (1 + dilation), with the bed's own transmural pressures. Nothing is
+fitted here.
+
+    .venv/bin/python examples/bed_tone_reserve.py
+"""
+
+import csv
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "python"))
+from calibrate import SteadyVessel, read_ssv_typed  # noqa: E402
+from cerebral_bed import MMHG, ROOT, BedFMU  # noqa: E402
+
+PRESET = ROOT / "presets" / "fitted" / "golding_1998_rat_mca.ssv"
+D_REF = 204.1  # µm: the preset's active diameter at 50 mmHg (networks/cerebral_bed.yaml)
+SIZE = {"pial": 200.0, "precortical": 60.0, "penetrating": 35.0}  # µm at 50 mmHg
+P_VC = 1.946  # mmHg: the loop's vena cava at rest, the bed file's start
+MAPS = (35.0, 40.0, 60.0, 92.177, 100.0, 160.0)
+# each dilation datum (dataset, size class) and the generations it speaks for: Auer 1987's
+# "large" and "small" pial arteries, the 1979 haemorrhage's > 50 and < 50 µm at MAP 100
+DILATIONS = {
+    ("auer_1987_cat", "large arteries"): ["pial"],
+    ("auer_1987_cat", "small arteries"): ["precortical", "penetrating"],
+    ("stroke_1979_cat_haemorrhage", ">50 um"): ["pial", "precortical"],
+    ("stroke_1979_cat_haemorrhage", "<50 um at MAP 100"): ["penetrating"],
+}
+
+
+def dilations():
+    """(dataset, size class, MAP range, its middle [mmHg], dilation [fraction],
+    generations) of the data."""
+    with open(ROOT / "data" / "pial_calibre_responses.csv") as f:
+        for r in csv.DictReader(f):
+            gens = DILATIONS.get((r["dataset"], r["size_class"]))
+            value = r["diameter_change_percent"]
+            if gens and value and float(value) > 0:
+                lo, hi = r["map_low_mmHg"], r["map_high_mmHg"]
+                span = lo if lo == hi else f"{lo}-{hi}"
+                p = 0.5 * (float(lo) + float(hi))
+                yield r["dataset"], r["size_class"], span, p, float(value) / 100, gens
+
+
+def bed_states(values=None, maps=MAPS):
+    """At each MAP: the ICP and each generation's mean transmural pressure and diameter,
+    with the bed FMU's parameters `values`."""
+    out = {}
+    for m in maps:
+        bed = BedFMU(values=values)
+        bed.start({}, m, P_VC, True)
+        names = [f"{g}.{k}" for g in SIZE for k in ("p_in", "p_out", "d_mean")] + ["icp"]
+        o = dict(zip(names, bed.fmu.getReal([bed.vr[n] for n in names])))
+        bed.close()
+        icp = o["icp"] / MMHG
+        out[m] = {g: (0.5 * (o[f"{g}.p_in"] + o[f"{g}.p_out"]) / MMHG - icp, o[f"{g}.d_mean"] * 1e6)
+                  for g in SIZE}
+        out[m]["icp"] = icp
+    return out
+
+
+def main():
+    vessel, preset = SteadyVessel(), read_ssv_typed(PRESET)
+
+    def diameter(g, p_tm, passive):
+        return SIZE[g] / D_REF * vessel.steady(preset, p_tm, passive=passive)["d_um"]
+
+    states = bed_states()
+    print("MAP [mmHg] | ICP | " + " | ".join(f"{g}: P_tm, d [µm], tone (in vitro)" for g in SIZE))
+    for m, s in states.items():
+        cells = []
+        for g in SIZE:
+            p_tm, d = s[g]
+            d_p = diameter(g, p_tm, True)
+            cells.append(f"{p_tm:.1f}, {d:.1f}, {1 - d / d_p:+.3f} ({1 - diameter(g, p_tm, False) / d_p:.3f})")
+        print(f"{m:g} | {s['icp']:.1f} | " + " | ".join(cells))
+    print("\nthe tone at MAP 100 each dilation needs (passive at the low MAP):")
+    print("data | size class | MAP | dilation | generation | d_p(low)/d_p(100) | tone needed | the bed's")
+    for study, size, span, m, dil, gens in dilations():
+        low = min(states, key=lambda x: abs(x - m))
+        for g in gens:
+            ratio = diameter(g, states[low][g][0], True) / diameter(g, states[100.0][g][0], True)
+            tone_now = 1 - states[100.0][g][1] / diameter(g, states[100.0][g][0], True)
+            print(f"{study} | {size} | {span} (bed at {low:g}) | +{dil:.0%} | {g} | {ratio:.3f} | {1 - ratio / (1 + dil):.2f} | {tone_now:.3f}")
+    print("\nwhat takes the tone: at MAP 100, each generation's tone with signals switched off")
+    for label, values in (("every mechanism", {}), ("no CO2 signal", {"co2": False}),
+                          ("no metabolic signal", {"metabolic": False}),
+                          ("neither", {"co2": False, "metabolic": False})):
+        s = bed_states(values, (100.0,))[100.0]
+        print(f"{label}: " + ", ".join(
+            f"{g} {1 - s[g][1] / diameter(g, s[g][0], True):.3f}" for g in SIZE))
+
+
+if __name__ == "__main__":
+    main()
