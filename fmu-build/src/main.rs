@@ -350,6 +350,33 @@ fn preset_path(name: &str) -> PathBuf {
     workspace().join("presets").join(format!("{name}.ssv"))
 }
 
+/// The win64 panic-probe DLL, in `cross-probe/` (where tests/c_host.rs loads it). It is
+/// built in the packed DLL's `cross/` directory, whose std-from-source and dependencies it
+/// shares (a separate directory rebuilt them: 7 of CI's minutes), and the packed DLL is
+/// put back after.
+fn panic_probe() -> Result<PathBuf, String> {
+    let cross = target_dir().join("cross");
+    let dll = Path::new("x86_64-pc-windows-gnu/release/self_regulated_vessel.dll");
+    let packed = cross.join(dll);
+    let kept = std::fs::read(&packed).ok();
+    let built = cross::win64_in(&workspace(), &cross, &["panic-probe"]);
+    let probe = target_dir().join("cross-probe").join(dll);
+    let moved = built.and_then(|b| {
+        let dir = probe.parent().expect("the DLL's folder");
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::copy(&b, &probe).map_err(|e| format!("{}: {e}", probe.display()))
+    });
+    match kept {
+        Some(bytes) => std::fs::write(&packed, bytes),
+        None => std::fs::remove_file(&packed).or_else(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => Ok(()),
+            _ => Err(e),
+        }),
+    }
+    .map_err(|e| format!("{}: {e}", packed.display()))?;
+    moved.map(|_| probe)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
@@ -481,8 +508,7 @@ fn main() {
         Some("--panic-probe") => {
             // a test-only win64 DLL whose fmi2SetDebugLogging panics on the category
             // "panicProbe" (feature panic-probe), for tests/c_host.rs; never packed
-            let dir = target_dir().join("cross-probe");
-            match cross::win64_in(&workspace(), &dir, &["panic-probe"]) {
+            match panic_probe() {
                 Ok(dll) => println!("{}", dll.display()),
                 Err(why) => println!("fmu-build: no win64 panic-probe DLL: {why}"),
             }
