@@ -17,7 +17,9 @@
 //!   resistance a secant root. R2 is the drop from the veins to the ICP over the flow.
 //!
 //! `cargo run --release --example cerebral_bed_network -- [--write]` prints the file (or
-//! writes it).
+//! writes it). `--generations NAME` gives each generation the values `{label}.{name}` of
+//! `presets/NAME.ssv` over the rat-MCA preset (a calibre fit, `python/calibrate_bed.py`),
+//! `--project NAME` names the network, `--out PATH` writes it there.
 
 use self_regulated_vessel::network::engine::Engine;
 use self_regulated_vessel::network::Network;
@@ -195,9 +197,10 @@ fn signal_maps() -> Result<Vec<(String, String)>, Box<dyn Error>> {
 
 /// The network file of the generations `gens` (index, count, Rlf [m]) in series, the
 /// first with a pressure inlet at `p_in` [mmHg], the last closed by `outlet` (its lines);
-/// each segment with its `signals` maps (by label).
+/// each segment with its preset's `parameters` (by generation index) and its `signals`
+/// maps (by label).
 fn text(
-    fit: &[(String, f64)],
+    parameters: &[Preset],
     gens: &[(usize, f64, f64)],
     p_in: f64,
     outlet: &str,
@@ -210,11 +213,12 @@ fn text(
         let (label, d, _, len) = GENERATIONS[k];
         let _ = write!(
             s,
-            "  - label: {label} # {d} µm at {REFERENCE_MMHG} mmHg\n    sn: {}\n    tn: {}\n    L: {len:e}\n    M: 10\n    wall: hgo\n    preset: baseline\n    Rlf: {rlf:e} # m\n    n_parallel: {n:e}\n    parameters: # presets/fitted/golding_1998_rat_mca.ssv\n",
+            "  - label: {label} # {d} µm at {REFERENCE_MMHG} mmHg\n    sn: {}\n    tn: {}\n    L: {len:e}\n    M: 10\n    wall: hgo\n    preset: baseline\n    Rlf: {rlf:e} # m\n    n_parallel: {n:e}\n    parameters: # {}\n",
             i + 1,
-            i + 2
+            i + 2,
+            parameters[k].source
         );
-        for (name, v) in fit {
+        for (name, v) in &parameters[k].values {
             let _ = writeln!(s, "      {name}: {v:e}");
         }
         if let Some((_, lines)) = signals.iter().find(|(l, _)| l == label) {
@@ -272,29 +276,89 @@ tissue:
     )
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let fit = ssv("fitted/golding_1998_rat_mca")?;
-    let signals = signal_maps()?;
-    // the preset's active inner diameter at REFERENCE_MMHG without flow
-    let mut base = Params::default();
-    for (name, v) in &fit {
-        let (_, var) = self_regulated_vessel::variables::by_name(name).ok_or("a parameter")?;
-        let self_regulated_vessel::variables::Role::Parameter { set, .. } = var.role else {
-            return Err(format!("{name} is not a parameter").into());
-        };
-        set(&mut base, v / var.si_per_cgs());
+/// A generation's preset: the parameters its segment sets (name, SI value) and their
+/// source.
+struct Preset {
+    values: Vec<(String, f64)>,
+    source: String,
+}
+
+impl Preset {
+    /// The preset's load-free outer radius [m] and its active inner diameter [cm] at
+    /// REFERENCE_MMHG without flow (the baseline vessel with these values).
+    fn reference(&self) -> Result<(f64, f64), Box<dyn Error>> {
+        let mut base = Params::default();
+        for (name, v) in &self.values {
+            let (_, var) = self_regulated_vessel::variables::by_name(name).ok_or("a parameter")?;
+            let self_regulated_vessel::variables::Role::Parameter { set, .. } = var.role else {
+                return Err(format!("{name} is not a parameter").into());
+            };
+            set(&mut base, v / var.si_per_cgs());
+        }
+        base.windkessel.enabled = false;
+        let mut v = Vessel::new(base)?;
+        let p_ref = REFERENCE_MMHG * MMHG;
+        v.initialize(&Inputs {
+            p_in: p_ref,
+            p_out: p_ref,
+            ..Inputs::default()
+        })?;
+        let r_lf = Unit::Length.si_per_cgs() * base.geometry.r_outer_lf;
+        Ok((r_lf, v.outputs().d_inner_mean))
     }
-    base.windkessel.enabled = false;
-    let mut v = Vessel::new(base)?;
-    let p_ref = REFERENCE_MMHG * MMHG;
-    v.initialize(&Inputs {
-        p_in: p_ref,
-        p_out: p_ref,
-        ..Inputs::default()
-    })?;
-    let d_ref = v.outputs().d_inner_mean;
-    let r_ref = Unit::Length.si_per_cgs() * base.geometry.r_outer_lf;
-    let rlf = |k: usize| r_ref * GENERATIONS[k].1 * 1e-4 / d_ref;
+}
+
+/// Each generation's preset: the calibrated rat-MCA one
+/// (`presets/fitted/golding_1998_rat_mca.ssv`), with the values `{label}.{name}` of the
+/// SSV `presets/{generations}.ssv` (a calibre fit, `python/calibrate_bed.py`) in place of
+/// its own or after them.
+fn presets(generations: Option<&str>) -> Result<Vec<Preset>, Box<dyn Error>> {
+    let fit = ssv("fitted/golding_1998_rat_mca")?;
+    let by_label = generations.map(ssv).transpose()?.unwrap_or_default();
+    Ok(GENERATIONS
+        .iter()
+        .map(|&(label, ..)| {
+            let own: Vec<(String, f64)> = by_label
+                .iter()
+                .filter_map(|(n, v)| Some((n.strip_prefix(&format!("{label}."))?.to_string(), *v)))
+                .collect();
+            let mut values = fit.clone();
+            for (name, v) in &own {
+                match values.iter_mut().find(|(n, _)| n == name) {
+                    Some(slot) => slot.1 = *v,
+                    None => values.push((name.clone(), *v)),
+                }
+            }
+            let source = match (own.is_empty(), generations) {
+                (false, Some(g)) => {
+                    format!("presets/fitted/golding_1998_rat_mca.ssv, presets/{g}.ssv")
+                }
+                _ => "presets/fitted/golding_1998_rat_mca.ssv".to_string(),
+            };
+            Preset { values, source }
+        })
+        .collect())
+}
+
+/// The value after `flag` on the command line.
+fn arg(flag: &str) -> Option<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter()
+        .position(|a| a == flag)
+        .and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let generations = arg("--generations");
+    let project = arg("--project").unwrap_or_else(|| "cerebral_bed".into());
+    let fit = presets(generations.as_deref())?;
+    let signals = signal_maps()?;
+    // each preset scaled to its generation's diameter at REFERENCE_MMHG
+    let refs = fit
+        .iter()
+        .map(Preset::reference)
+        .collect::<Result<Vec<_>, _>>()?;
+    let rlf = |k: usize| refs[k].0 * GENERATIONS[k].1 * 1e-4 / refs[k].1;
     let q_bed = CEREBRAL_SHARE * (P_AO - P_VC) / R_SYS;
     let si = |r_mmhg_s_ml: f64| r_mmhg_s_ml * MMHG * 0.1 / 1e-6;
     let r2 = VENOUS_DROP / q_bed;
@@ -356,8 +420,27 @@ fn main() -> Result<(), Box<dyn Error>> {
     let gens: Vec<(usize, f64, f64)> = std::iter::once((0, n_pial, rlf(0)))
         .chain(down.iter().copied())
         .collect();
+    let d_ref = if refs.iter().all(|r| r.1 == refs[0].1) {
+        format!(
+            "# d_ref = {:.3} µm: the preset's active diameter at {REFERENCE_MMHG} mmHg.",
+            refs[0].1 * 1e4
+        )
+    } else {
+        let each: Vec<String> = refs.iter().map(|r| format!("{:.3}", r.1 * 1e4)).collect();
+        format!(
+            "# d_ref = {} µm ({}): each preset's active diameter at {REFERENCE_MMHG} mmHg.",
+            each.join(" / "),
+            GENERATIONS.map(|g| g.0).join(" / ")
+        )
+    };
+    let command = match &generations {
+        Some(g) => format!(
+            "--generations {g} --project {project} --out networks/candidates/{project}.yaml"
+        ),
+        None => "--write".into(),
+    };
     let header = format!(
-        "# Generated by `cargo run --release --example cerebral_bed_network -- --write`
+        "# Generated by `cargo run --release --example cerebral_bed_network -- {command}`
 # (examples/cerebral_bed_network.rs; docs/model-card-network.md §7f): the human brain's
 # bed between the arterial and the venous pressure, the generations of
 # examples/cerebral_bed.py in series, sized at the whole-body loop's start (MAP {P_AO:.3}
@@ -365,8 +448,8 @@ fn main() -> Result<(), Box<dyn Error>> {
 # arteries hold {UPSTREAM_SHARE} of the drop to max(ICP, Pout) = {p_down:.3} mmHg (the ICP
 # the steady state of the intracranial compartment), R1 the capillaries' rest (sized), R2
 # the bridging veins ({VENOUS_DROP:.1} mmHg to the ICP).
-# d_ref = {:.3} µm: the preset's active diameter at {REFERENCE_MMHG} mmHg.
-project name: cerebral_bed
+{d_ref}
+project name: {project}
 
 {}
 solver:
@@ -389,7 +472,6 @@ ports:
   v_csf: penetrating.v_csf
 
 ",
-        d_ref * 1e4,
         tissue_block()
     );
     let file = text(
@@ -403,12 +485,16 @@ ports:
     // the whole bed carries q_bed at rest
     let (q, icp_bed, po2) = inflow(&file, None)?;
     eprintln!(
-        "d_ref {:.4} µm, pial count {n_pial:.1}, R1 {r1:.5} and R2 {r2:.5} mmHg s/mL, ICP {icp:.4} mmHg; the bed carries {q:.6} mL/s (sized for {q_bed:.6}) at ICP {icp_bed:.4} mmHg, tissue PO2 {po2:.3} mmHg",
-        d_ref * 1e4
+        "d_ref {:?} µm, pial count {n_pial:.1}, R1 {r1:.5} and R2 {r2:.5} mmHg s/mL, ICP {icp:.4} mmHg; the bed carries {q:.6} mL/s (sized for {q_bed:.6}) at ICP {icp_bed:.4} mmHg, tissue PO2 {po2:.3} mmHg",
+        refs.iter().map(|r| r.1 * 1e4).collect::<Vec<_>>()
     );
-    if std::env::args().any(|a| a == "--write") {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/networks/cerebral_bed.yaml");
-        std::fs::write(path, &file)?;
+    let out = arg("--out").or_else(|| {
+        std::env::args()
+            .any(|a| a == "--write")
+            .then(|| concat!(env!("CARGO_MANIFEST_DIR"), "/networks/cerebral_bed.yaml").into())
+    });
+    if let Some(path) = out {
+        std::fs::write(&path, &file)?;
         eprintln!("wrote {path}");
     } else {
         print!("{file}");

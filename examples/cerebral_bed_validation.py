@@ -19,7 +19,10 @@ the loop from the lagged aortic pressure.
 Writes target/cerebral_bed/validation.csv, validation.md and the figure
 docs/figures/cerebral_bed_static.png (the static curves with the meta-analysis's band).
 
-    .venv/bin/python examples/cerebral_bed_validation.py [--no-ari]
+    .venv/bin/python examples/cerebral_bed_validation.py [--no-ari] [--fmu BED.fmu]
+
+With `--fmu`, another bed FMU with the same ports (e.g. a calibre fit's candidate,
+python/calibrate_bed.py): its table and figures go to target/cerebral_bed/<its name>/.
 """
 
 import pathlib
@@ -81,11 +84,11 @@ def plateau(maps, cbf, q90):
     return maps[lo], maps[hi]
 
 
-def ari(values, rule=False):
+def ari(values, rule=False, fmu=BED_FMU):
     """The thigh-cuff ARI of the bed FMU in the whole-body loop (whole_body.py's protocol),
     and the beat means; with `rule`, the sympathetic input follows the surge rule."""
     import whole_body as wb
-    wb.BEDS["_validation"] = (lambda: BedFMU(values=values, surge_rule=rule), True, None)
+    wb.BEDS["_validation"] = (lambda: BedFMU(fmu=fmu, values=values, surge_rule=rule), True, None)
     loop = wb.Loop(bed="_validation")
     t_release, h = 20.0, 1e-3
 
@@ -100,10 +103,12 @@ def ari(values, rule=False):
     return index, bm
 
 
-def main(with_ari=True):
-    out = ROOT / "target" / "cerebral_bed"
+def main(with_ari=True, fmu=BED_FMU):
+    shipped = pathlib.Path(fmu).resolve() == BED_FMU.resolve()
+    out = ROOT / "target" / "cerebral_bed" / ("" if shipped else pathlib.Path(fmu).stem)
     out.mkdir(parents=True, exist_ok=True)
-    unzipped = extract(str(BED_FMU))
+    figures = ROOT / "docs" / "figures" if shipped else out
+    unzipped = extract(str(fmu))
     maps = np.arange(50.0, 161.0, 5.0)
     rows, curves, cuffs = [], {}, {}
     for name, values, rule in ROWS:
@@ -116,7 +121,7 @@ def main(with_ari=True):
         q45 = steady(unzipped, 90.0, values, {"p_co2_arterial": 45.0 * MMHG})[0]
         reactivity = 100.0 * (q45 - q35) / 10.0 / q90
         q_rest, icp, po2 = steady(unzipped, MAP_REST, values, rule=rule)
-        index, bm = ari(values, rule) if with_ari else (float("nan"), None)
+        index, bm = ari(values, rule, fmu) if with_ari else (float("nan"), None)
         curves[name], cuffs[name] = (maps, cbf / q90), bm
         rows.append({"mechanisms": name, **{f"s_{int(m)}": sens[m] for m in FALLS + RISES},
                      "plateau_lo": lo, "plateau_hi": hi, "ari": index, "co2_pct_per_mmHg": reactivity,
@@ -138,12 +143,14 @@ def main(with_ari=True):
                     f"{r['s_130']:.2f} | {r['s_150']:.2f} | {r['plateau_lo']:.0f}-{r['plateau_hi']:.0f} | "
                     f"{r['ari']} | {r['co2_pct_per_mmHg']:.2f} | {r['cbf_rest_mL_min']:.0f} | "
                     f"{r['icp_rest_mmHg']:.1f} | {r['po2_tissue_rest_mmHg']:.1f} |\n")
-    figure(curves, cuffs)
-    generations_figure(unzipped)
+    name = pathlib.Path(fmu).name
+    figure(curves, cuffs, figures, name)
+    # the shipped bed was not fitted to the cat data; a calibre fit's candidate was
+    generations_figure(unzipped, figures, name + (" (not fitted)" if shipped else ""))
     return rows
 
 
-def generations_figure(unzipped):
+def generations_figure(unzipped, folder, name):
     """Each generation's diameter against MAP, relative to MAP 100 mmHg, beside the cat
     pial data (not fitted: the generations carry the rat MCA's law), and the ICP, vein and
     capillary pressures against MAP; the shipped bed, every mechanism on."""
@@ -170,7 +177,7 @@ def generations_figure(unzipped):
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("MAP [mmHg]")
     ax.set_ylabel("diameter change from MAP 100 mmHg [%]")
-    ax.set_title("generations of cerebral_bed.fmu against cat pial vessels (not fitted)")
+    ax.set_title(f"generations of {name} against cat pial vessels")
     ax.legend(fontsize=7)
     for k, (label, col) in enumerate((("ICP", 3), ("veins (capacitor)", 4), ("capillaries' entry", 5))):
         bx.plot(maps, rows[:, col] / MMHG, f"C{k + 3}-o", ms=3, label=label)
@@ -181,7 +188,7 @@ def generations_figure(unzipped):
     bx.set_title("the skull and the veins (steady states)")
     bx.legend(fontsize=7)
     fig.tight_layout()
-    path = ROOT / "docs" / "figures" / "cerebral_bed_generations.png"
+    path = folder / "cerebral_bed_generations.png"
     fig.savefig(path, dpi=110)
     print("wrote", path)
 
@@ -198,7 +205,7 @@ def tiecks_fit(bm, t_release=20.0, ccp=12.0, window=30.0):
     return index, tt, wb.tiecks_response(dp, fs, *wb.TIECKS[index])
 
 
-def figure(curves, cuffs):
+def figure(curves, cuffs, folder, name):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -217,7 +224,7 @@ def figure(curves, cuffs):
     ax.axhspan(0.95, 1.05, color="C2", alpha=0.08)
     ax.set_xlabel("MAP [mmHg]")
     ax.set_ylabel("CBF / CBF at 90 mmHg (steady)")
-    ax.set_title("cerebral_bed.fmu: static curve, mechanisms in turn")
+    ax.set_title(f"{name}: static curve, mechanisms in turn")
     ax.legend(fontsize=7, loc="upper left")
     if panels == 2:
         ax = axes[0][1]
@@ -236,10 +243,11 @@ def figure(curves, cuffs):
         ax.set_title("thigh cuff in the whole-body loop, with each run's Tiecks fit (dotted)")
         ax.legend(fontsize=7)
     fig.tight_layout()
-    path = ROOT / "docs" / "figures" / "cerebral_bed_static.png"
+    path = folder / "cerebral_bed_static.png"
     fig.savefig(path, dpi=110)
     print("wrote", path)
 
 
 if __name__ == "__main__":
-    main(with_ari="--no-ari" not in sys.argv)
+    fmu = sys.argv[sys.argv.index("--fmu") + 1] if "--fmu" in sys.argv else BED_FMU
+    main(with_ari="--no-ari" not in sys.argv, fmu=fmu)

@@ -138,8 +138,8 @@ class SteadyVessel:
     def _get(self, names):
         return dict(zip(names, self.s.getReal([self.variables[n].valueReference for n in names])))
 
-    def start(self, params, p_mmhg, passive):
-        """Initialise at `p_mmhg` (both ends: a myograph's no-flow vessel)."""
+    def initialise(self, params, inputs):
+        """Reset, set `params` then `inputs` (by FMI name, SI) and initialise."""
         if self.initialised:
             self.s.reset()
         self.initialised = True
@@ -147,12 +147,17 @@ class SteadyVessel:
         try:
             self.s.setupExperiment(startTime=0.0)
             self.s.enterInitializationMode()
-            # a myograph vessel at one pressure: uniform, two elements suffice
-            self._set({"n_elements": 2, **params, "active": not passive})
-            self._set({"p_in": p_mmhg * MMHG, "p_out": p_mmhg * MMHG})
+            self._set(params)
+            self._set(inputs)
             self.s.exitInitializationMode()
         except Exception as e:  # fmpy raises on an error status: the FMU logged why
             raise ModelError("; ".join(self.reasons) or str(e)) from None
+
+    def start(self, params, p_mmhg, passive):
+        """Initialise at `p_mmhg` (both ends: a myograph's no-flow vessel)."""
+        # a myograph vessel at one pressure: uniform, two elements suffice
+        self.initialise({"n_elements": 2, **params, "active": not passive},
+                        {"p_in": p_mmhg * MMHG, "p_out": p_mmhg * MMHG})
 
     def steady(self, params, p_mmhg, passive=False):
         """Steady inner diameter [µm], n_AMp and active stress at `p_mmhg`."""
