@@ -170,7 +170,13 @@ impl Vessel {
     pub fn new(params: Params) -> Result<Vessel, VesselError> {
         params.validate()?;
         let n = params.numerics.n_elements as usize;
-        let wall = Wall::new(&params.geometry, &params.material, params.numerics.rule());
+        // a linear-elastic segment's wall is its `linear` law: the HGO wall untabulated
+        let wall = match params.linear_wall {
+            Some(_) => {
+                Wall::untabulated(&params.geometry, &params.material, params.numerics.rule())
+            }
+            None => Wall::new(&params.geometry, &params.material, params.numerics.rule()),
+        };
         let seg = Segment {
             n_elements: n,
             dz: params.geometry.length / n as f64,

@@ -182,8 +182,23 @@ fn passive_integrand(m: &Energy, q: &Point, r: f64, inv_r: f64) -> (f64, f64) {
 }
 
 impl Wall {
-    /// The wall of `geometry` and `material`, its thickness integral by `rule`.
+    /// The wall of `geometry` and `material`, its thickness integral by `rule`, and its
+    /// passive law tabulated ([`PassiveTable`]).
     pub fn new(geometry: &Geometry, material: &Material, rule: Rule) -> Wall {
+        let mut wall = Wall::untabulated(geometry, material, rule);
+        let table = PassiveTable::build(
+            |r| wall.passive_integral(r),
+            geometry.r_inner_lf(),
+            material.c,
+        );
+        wall.table = table.map(Arc::new);
+        wall
+    }
+
+    /// [`Wall::new`] without the table: every passive evaluation integrates across the
+    /// wall. For a vessel that does not use this wall (a linear-elastic segment), whose
+    /// 64 KiB table would only fill the caches.
+    pub fn untabulated(geometry: &Geometry, material: &Material, rule: Rule) -> Wall {
         let r_i_sf = geometry.r_inner_sf();
         let h = geometry.thickness_lf();
         let kl = geometry.kappa * geometry.lambda_z;
@@ -198,7 +213,7 @@ impl Wall {
             })
             .collect();
         let m = material;
-        let mut wall = Wall {
+        Wall {
             r_i_sf,
             h,
             kappa: geometry.kappa,
@@ -216,10 +231,7 @@ impl Wall {
                 lz2: geometry.lambda_z * geometry.lambda_z,
             },
             table: None,
-        };
-        let table = PassiveTable::build(|r| wall.passive_integral(r), geometry.r_inner_lf(), m.c);
-        wall.table = table.map(Arc::new);
-        wall
+        }
     }
 
     /// The passive part of eq 2.45 at inner radius r_i: (P_pass, dP_pass/dr_i), from the
