@@ -161,7 +161,7 @@ def calibrate_bed(name, rounds, tol, data=DATA, bed=BED, fmu=BED_FMU, log=print)
     maps = sorted({r["map"] for r in rows} | {r["ref"] for r in rows})
     vessel = SteadyVessel()
     report, fitted, previous = {"rounds": []}, {}, None
-    for k in range(rounds):
+    for k in range(rounds + 1):  # each round's bed is evaluated, the last one's too
         segments = {s["label"]: Segment(s, vessel) for s in yaml.safe_load(bed.read_text())["network"]}
         for label, seg in segments.items():  # the bed file's values are the previous round's
             seg.values.update({n: v for (g, n), v in fitted.items() if g == label})
@@ -169,11 +169,16 @@ def calibrate_bed(name, rounds, tol, data=DATA, bed=BED, fmu=BED_FMU, log=print)
         bed_changes = changes_of(rows, lambda g, m: state[m][g][1])
         log(f"round {k}: {bed.name}: the bed's changes " +
             ", ".join(f"{r['generation']}@{r['map']:g} {c:+.3f} ({r['change']:+.2f})" for r, c in zip(rows, bed_changes)))
-        entry = {"bed": str(bed.relative_to(ROOT)), "bed_changes": bed_changes.tolist(),
+        entry = {"bed": os.path.relpath(bed, ROOT), "bed_changes": bed_changes.tolist(),
                  "bed_residuals_sd": ((bed_changes - [r["change"] for r in rows]) / [r["sd"] for r in rows]).tolist()}
         report["rounds"].append(entry)
         if previous is not None and np.max(np.abs(bed_changes - previous)) < tol:
             log(f"converged: the bed's changes moved by under {tol:.3f}")
+            report["converged"] = True
+            break
+        if k == rounds:
+            log(f"not converged in {rounds} rounds: the bed's changes still move")
+            report["converged"] = False
             break
         previous = bed_changes
         for label, names in FITTED.items():
@@ -197,7 +202,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", type=pathlib.Path, default=DATA)
     ap.add_argument("--name", default="cerebral_bed_calibre")
-    ap.add_argument("--rounds", type=int, default=4, help="fits and sizings at most")
+    ap.add_argument("--rounds", type=int, default=4, help="fits and sizings at most (each sized bed is evaluated)")
     ap.add_argument("--tol", type=float, default=0.002, help="the bed's changes' convergence [fraction]")
     ap.add_argument("--bed", type=pathlib.Path, default=BED, help="the bed file to start from")
     ap.add_argument("--fmu", type=pathlib.Path, default=BED_FMU, help="its packed FMU")

@@ -70,3 +70,18 @@ def test_the_candidate_bed_carries_the_fitted_values():
     for name, value in fitted.items():
         label, parameter = name.split(".", 1)
         assert float(segments[label]["parameters"][parameter]) == pytest.approx(value, rel=1e-12), name
+
+
+def test_without_rounds_the_tool_reports_the_beds_own_changes(shipped):
+    """No fit and no sizing: one evaluation of the shipped bed through its FMU, reported as
+    not converged, its changes those of the bed's own diameters."""
+    segments, state = shipped
+    logged = []
+    report = cb.calibrate_bed("unused", 0, 0.002, log=logged.append)
+    assert report["converged"] is False and len(report["rounds"]) == 1
+    rows = report["rows"]
+    want = [state[r["map"]][r["generation"]][1] / state[r["ref"]][r["generation"]][1] - 1
+            for r in rows if r["map"] in state]
+    got = [c for r, c in zip(rows, report["rounds"][0]["bed_changes"]) if r["map"] in state]
+    assert got == pytest.approx(want, rel=1e-12) and len(got) >= 5
+    assert not (ROOT / "presets" / "beds" / "unused.ssv").exists()
