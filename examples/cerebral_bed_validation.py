@@ -152,8 +152,8 @@ def main(with_ari=True, fmu=BED_FMU):
 
 def generations_figure(unzipped, folder, name):
     """Each generation's diameter against MAP, relative to MAP 100 mmHg, beside the cat
-    pial data (not fitted: the generations carry the rat MCA's law), and the ICP, vein and
-    capillary pressures against MAP; the shipped bed, every mechanism on."""
+    pial data, and the ICP, vein and capillary pressures against MAP; the bed `name`
+    (the shipped one carries the rat MCA's law, not fitted to them), every mechanism on."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

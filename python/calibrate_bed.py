@@ -36,10 +36,11 @@ import sys
 
 import numpy as np
 import yaml
+from fmpy import read_model_description
 from scipy.optimize import least_squares
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from calibrate import MMHG, PENALTY, ROOT, ModelError, SteadyVessel, read_ssv_typed, write_ssv  # noqa: E402,F401
+from calibrate import MMHG, PENALTY, ROOT, ModelError, SteadyVessel, write_ssv  # noqa: E402
 
 DATA = ROOT / "data" / "fits" / "cerebral_bed_calibre.csv"
 BED = ROOT / "networks" / "cerebral_bed.yaml"
@@ -95,15 +96,16 @@ class Segment:
         return self.vessel._get(["d_inner_mean"])["d_inner_mean"] * 1e6
 
 
-def bed_state(fmu, maps, labels):
-    """The bed FMU's steady state at each MAP [mmHg]: each generation's boundary
-    conditions (p_in, p_out, ICP, tissue PO2 [mmHg]) and mean inner diameter [µm]."""
+def bed_state(fmu, maps, labels, values=None):
+    """The bed FMU's steady state at each MAP [mmHg] with its parameters `values`: each
+    generation's boundary conditions (p_in, p_out, ICP, tissue PO2 [mmHg]) and mean inner
+    diameter [µm]."""
     sys.path.insert(0, str(ROOT / "examples"))
     from cerebral_bed import BedFMU
 
     out = {}
     for m in maps:
-        bed = BedFMU(fmu=fmu)
+        bed = BedFMU(fmu=fmu, values=values)
         bed.start({}, m, P_VC, True)
         names = [f"{g}.{k}" for g in labels for k in ("p_in", "p_out", "d_mean", "po2_tissue")] + ["icp"]
         o = dict(zip(names, bed.fmu.getReal([bed.vr[n] for n in names])))
@@ -189,7 +191,6 @@ def calibrate_bed(name, rounds, tol, data=DATA, bed=BED, fmu=BED_FMU, log=print)
                 "; residuals " + ", ".join(f"{x:+.2f}" for x in res) + " SD")
             entry.setdefault("fit", {})[label] = {"values": values, "residuals_sd": res.tolist()}
         ssv = ROOT / "presets" / "beds" / f"{name}.ssv"
-        from fmpy import read_model_description
         write_ssv(ssv, name, f"Each generation's values fitted by python/calibrate_bed.py to {data.name}",
                   {f"{g}.{n}": v for (g, n), v in fitted.items()}, read_model_description(str(fmu)))
         bed, fmu = size_and_pack(name)

@@ -11,6 +11,7 @@ import yaml
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 import calibrate_bed as cb  # noqa: E402
+from calibrate import read_ssv_typed  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +64,7 @@ def test_the_shipped_fit_data_name_their_sources():
 def test_the_candidate_bed_carries_the_fitted_values():
     """networks/candidates/cerebral_bed_calibre.yaml (written by the fit's last sizing)
     sets each generation's fitted values of presets/beds/cerebral_bed_calibre.ssv."""
-    fitted = cb.read_ssv_typed(ROOT / "presets" / "beds" / "cerebral_bed_calibre.ssv")
+    fitted = read_ssv_typed(ROOT / "presets" / "beds" / "cerebral_bed_calibre.ssv")
     text = (ROOT / "networks" / "candidates" / "cerebral_bed_calibre.yaml").read_text()
     segments = {s["label"]: s for s in yaml.safe_load(text)["network"]}
     assert len(fitted) == sum(len(v) for v in cb.FITTED.values())

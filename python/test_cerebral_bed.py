@@ -165,18 +165,10 @@ def test_the_generations_have_no_dilatory_reserve_left_at_map_40():
     Ca²⁺-free wall, so the comparison is one model against itself."""
     import bed_tone_reserve as r
 
-    vessel, preset = r.SteadyVessel(), r.read_ssv_typed(r.PRESET)
-
-    def tone(g, state, passive_only):
-        p_tm, d = state[g]
-        d_p = r.SIZE[g] / r.D_REF * vessel.steady(preset, p_tm, passive=True)["d_um"]
-        if passive_only:
-            return 1 - d / d_p
-        d_vitro = r.SIZE[g] / r.D_REF * vessel.steady(preset, p_tm)["d_um"]
-        return (1 - d / d_p) / (1 - d_vitro / d_p)
-
+    preset = r.Preset()
     states = r.bed_states(maps=(40.0, 100.0))
-    for g in r.SIZE:
-        assert abs(tone(g, states[40.0], True)) < 0.01, g
+    for g in r.GENERATIONS:
+        assert abs(preset.tone(g, *states[40.0][g])[0]) < 0.01, g
     for g in ("precortical", "penetrating"):
-        assert tone(g, states[100.0], False) < 1 / 3, g
+        bed, vitro = preset.tone(g, *states[100.0][g])
+        assert bed < vitro / 3, g

@@ -80,14 +80,13 @@ impl Vessel {
             chemomech::steady_state_reassembled_near(chemo, &inputs, residual, hint)
                 .map(|(st, c)| (st, Some(RootCell::Reassembled(c))))
         };
-        // a reassembled root near the last one skips the searches for the other two
-        let warm = match hint {
-            Some(RootCell::Reassembled(c)) => reassembled(Some(c)).ok(),
-            _ => None,
-        };
-        let active_hint = match hint {
-            Some(RootCell::Active(c)) => Some(c),
-            _ => None,
+        // a node whose last root was reassembled searches for that root first (around
+        // its cell, then in full), skipping the other two; the converged state's full
+        // searches confirm the choice
+        let (warm, active_hint) = match hint {
+            Some(RootCell::Reassembled(c)) => (reassembled(Some(c)).ok(), None),
+            Some(RootCell::Active(c)) => (None, Some(c)),
+            None => (None, None),
         };
         let (st, cell) = match warm {
             Some(found) => found,
