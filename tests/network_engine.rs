@@ -227,6 +227,46 @@ fn a_reflection_coefficient_of_0_absorbs_and_of_1_reflects() {
     );
 }
 
+/// A 37 ms sin² pulse of 2 mmHg (most of its energy at 10-40 Hz, the circle of Willis's
+/// resonances) enters the same tube, now of 1 mm elements (openBF's circle's grid) at
+/// Δt = 10⁻⁴ s (ours), with a fortieth of blood's viscosity, and rings for 1 s between the
+/// inlet, held at its pressure, and a closed end: its height at the middle in the last
+/// 90 ms over its height in the first pass (a pass every 91 ms).
+#[test]
+fn a_pulse_ringing_for_a_second_loses_what_friction_takes_and_little_more() {
+    let mu = 1e-4;
+    let text = format!(
+        "blood:\n  rho: 1060.0\n  mu: {mu:e}\nnetwork:\n  - label: tube\n    sn: 1\n    tn: 2\n    L: 0.5\n    R0: 0.005\n    E: 4.0e5\n    h0: 0.0005\n    M: 500\n    inlet: P\n    Rt: 1.0\n"
+    );
+    let dt = 1e-4;
+    let mut engine = Engine::new(Network::parse(&text).unwrap(), &Params::default(), dt).unwrap();
+    let p0 = 80.0 * MMHG;
+    engine.at_rest(p0).unwrap();
+    let width = 0.037;
+    let pulse =
+        |t: f64| p0 + 2.0 * MMHG * (std::f64::consts::PI * t.min(width) / width).sin().powi(2);
+    let (mut first, mut last) = (0.0f64, 0.0f64);
+    for k in 0..10_000 {
+        let t_end = (k + 1) as f64 * dt;
+        engine.step(dt, &|_| pulse(t_end)).unwrap();
+        let mid = (engine.vessel(0).state().p[250] - p0).abs();
+        if t_end < 0.09 {
+            first = first.max(mid);
+        } else if t_end > 0.91 {
+            last = last.max(mid);
+        }
+    }
+    // a linear wave loses e^(−4μt/(ρR²)) to Poiseuille friction: 0.985 over 1 s at R = 5 mm
+    let friction = (-4.0 * mu / (1060.0 * 0.005f64.powi(2))).exp();
+    let kept = last / first;
+    // measured 0.980; a scheme of openBF's kind keeps 0.50-0.62 on this grid
+    // (examples/openbf_scheme_damping.py): 2 % per second is what the circle's ringing allows
+    assert!(
+        kept > friction - 0.02 && kept < friction + 0.01,
+        "the pulse keeps {kept:.4} of its height, friction alone {friction:.4}"
+    );
+}
+
 #[test]
 fn a_failed_step_leaves_every_vessel_as_before_it() {
     // a stiff segment, then a very soft one whose lumen closes at about −2.6 Pa: both ends

@@ -13,6 +13,7 @@
 //!                                                  # and systems/<name>.ssp of each systems/<name>/)
 //! cargo run --release -p fmu-build -- --network my.yaml  # also pack target/fmu/{,fmi3/}<project name>.fmu
 //!                     [--allow-inlet PATH]       # (its inlet files from beside or below it, or PATH)
+//!                                                  # (repeatable; a name already packed is refused)
 //!                                                  # (every networks/*.yaml is packed by default)
 //! cargo run --release -p fmu-build -- --check      # committed modelDescription/ equals the generated one
 //! cargo run --release -p fmu-build -- --write-xml  # refresh modelDescription/{,fmi3/}modelDescription.xml
@@ -430,22 +431,33 @@ fn main() {
             // the shipped networks are the project's: they may pack its data/
             let project = [workspace()];
             packed.extend(shipped_networks().iter().map(|p| network_model(p, &project)));
-            if args.first().is_some_and(|a| a == "--network") {
-                let Some(file) = args.get(1) else {
+            // users' networks: `--network FILE [--allow-inlet PATH]...`, repeated; each
+            // packs only what lies beside it, or what its own --allow-inlet names
+            let mut rest = args.iter().peekable();
+            while let Some(a) = rest.next() {
+                if a != "--network" {
+                    fail(&format!(
+                        "unknown argument {a}: use --network FILE [--allow-inlet PATH]..."
+                    ));
+                }
+                let Some(file) = rest.next() else {
                     fail("--network needs a network file: --network my_network.yaml")
                 };
-                // a user's network packs only what lies beside it, or what is named
                 let mut allowed = Vec::new();
-                let mut rest = args[2..].iter();
-                while let Some(a) = rest.next() {
-                    match (a.as_str(), rest.next()) {
-                        ("--allow-inlet", Some(p)) => allowed.push(PathBuf::from(p)),
-                        _ => fail(&format!(
-                            "unknown argument {a} after --network FILE: use --allow-inlet PATH"
-                        )),
-                    }
+                while rest.peek().is_some_and(|a| *a == "--allow-inlet") {
+                    let Some(p) = rest.nth(1) else {
+                        fail("--allow-inlet needs a path: --allow-inlet data/inlet.csv")
+                    };
+                    allowed.push(PathBuf::from(p));
                 }
-                packed.push(network_model(Path::new(file), &allowed));
+                let model = network_model(Path::new(file), &allowed);
+                let name = &model.interface.identity.name;
+                if packed.iter().any(|m| &m.interface.identity.name == name) {
+                    fail(&format!(
+                        "{file}: its FMU would be named {name}, as one already packed: give the network another project name"
+                    ));
+                }
+                packed.push(model);
             }
             let linux = build_library();
             let mut binaries = vec![("linux64/", linux.clone())];
