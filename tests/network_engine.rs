@@ -334,3 +334,70 @@ fn an_external_pressure_shifts_the_transmural_pressure_and_nothing_else() {
     let (_, a2) = steady(shift / 10.0, p_in, p_v);
     assert!(a2 < a0 * (1.0 - 1e-4), "{a2} against {a0}");
 }
+
+/// Two linear-elastic segments in series, 3 mm and then 1.5 mm in radius (a quarter of
+/// the lumen past their joint), between a pressure inlet raised from 90 to 92 mmHg over
+/// 0.1 s and an outlet held at 90 mmHg, after 2 s (the steady flow, 0.35 m/s in the
+/// narrow one): the static pressure at the joint's two sides, the total pressure
+/// P + ρu²/2 at them, and the flows, with the file's `solver: joints`.
+fn across_a_joint(joints: &str) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    let vessel = |i: u32, r0: f64, ends: &str| {
+        format!("  - label: s{i}\n    sn: {}\n    tn: {}\n    L: 0.05\n    R0: {r0}\n    E: 4.0e5\n    h0: 0.0003\n    M: 20\n{ends}", i + 1, i + 2)
+    };
+    let text = format!(
+        "solver:\n  joints: {joints}\nnetwork:\n{}{}",
+        vessel(0, 0.003, "    inlet: P\n"),
+        vessel(1, 0.0015, "    R1: 1e9\n    Cc: 1e-12\n")
+    );
+    let net = with_pressure_outlet(&text);
+    let rho = net.rho * 1e-3; // g/cm³, as the engine's pressures are dyn/cm²
+    let dt = 1e-4;
+    let mut engine = Engine::new(net, &Params::default(), dt).unwrap();
+    let p0 = 90.0 * MMHG;
+    engine.at_rest(p0).unwrap();
+    for k in 0..20_000 {
+        let t = (k + 1) as f64 * dt;
+        let p_in = p0 + 2.0 * MMHG * (t / 0.1).min(1.0);
+        engine
+            .step(dt, &|n| if n == 1 { p_in } else { p0 })
+            .unwrap();
+    }
+    let (a, b) = (engine.vessel(0).state(), engine.vessel(1).state());
+    let end = a.p.len() - 1;
+    let (ua, ub) = (a.q[end] / a.a[end], b.q[0] / b.a[0]);
+    (
+        [a.p[end], b.p[0]],
+        [a.p[end] + 0.5 * rho * ua * ua, b.p[0] + 0.5 * rho * ub * ub],
+        [a.q[end], b.q[0]],
+    )
+}
+
+#[test]
+fn a_joint_keeps_the_static_pressure_or_with_joints_total_the_total_pressure() {
+    let (p, total, q) = across_a_joint("static");
+    assert!((p[0] - p[1]).abs() < 1e-9 * p[0], "static: {p:?}");
+    let jump = total[1] - total[0]; // ρ(u_b² − u_a²)/2: the dynamic pressure gained
+    assert!(
+        jump > 0.3 * MMHG,
+        "the narrow vessel's dynamic pressure: {jump}"
+    );
+    let (p, total, q_total) = across_a_joint("total");
+    // the static pressure falls by the dynamic pressure gained, to the lag of one step
+    // (the jump is taken from the velocities at the step's start) and the flow's residue
+    let drop = p[0] - p[1];
+    eprintln!(
+        "static drop {:.4} mmHg, total-pressure residue {:.2e} of it, dynamic gain {:.4} mmHg",
+        drop / MMHG,
+        (total[0] - total[1]) / drop,
+        jump / MMHG
+    );
+    assert!(
+        (total[0] - total[1]).abs() < 1e-3 * drop && drop > 0.3 * MMHG,
+        "total: static {p:?}, total {total:?}"
+    );
+    // mass either way, and the joint's drop takes that much less flow through the pair
+    for q in [q, q_total] {
+        assert!((q[0] - q[1]).abs() < 1e-9 * q[0].abs(), "flows {q:?}");
+    }
+    assert!(q_total[0] < q[0], "{q_total:?} against {q:?}");
+}

@@ -271,6 +271,15 @@ fn a_wrong_file_is_refused_with_the_line_and_the_reason() {
             &["Young"],
         ),
         (with("L: 0.086", "L: short"), ("label: P", "L:"), &["float"]),
+        // what a joint keeps continuous: static or total pressure, nothing else
+        (
+            with(
+                "project name: bifurcation\n",
+                "project name: bifurcation\nsolver:\n  joints: dynamic\n",
+            ),
+            ("solver:", "joints:"),
+            &["`joints` = \"dynamic\"", "`static` or `total`"],
+        ),
         // a key that must be there names the vessel's first line (issue 30: was line 0)
         (
             with("  - label: d2\n    sn: 2\n", "  - sn: 2\n"),

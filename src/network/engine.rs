@@ -11,7 +11,7 @@
 use super::intracranial::Skull;
 use super::node_solve::{Pattern, System};
 use super::terminals::Outlet;
-use super::topology::{Network, Node, Segment, Terminal};
+use super::topology::{Joints, Network, Node, Segment, Terminal};
 use crate::fluid::Bdf;
 use crate::params::Params;
 use crate::units::Unit;
@@ -24,11 +24,12 @@ use std::collections::BTreeMap;
 /// that cannot converge would nest 41 × 41 × 40 of them.
 pub const STEADY_BUDGET: usize = 500;
 
-/// Segment `s`'s inputs at the node pressures `p`: its end pressures, its signals and
-/// its external pressure.
-fn ends(s: &Segment, p: &BTreeMap<u32, f64>, signals: Signals, p_ext: f64) -> Inputs {
+/// Segment `s`'s inputs at the node pressures `p`: its end pressures (its inlet's raised
+/// by `joint`, the jump of static pressure across a joint into it), its signals and its
+/// external pressure.
+fn ends(s: &Segment, p: &BTreeMap<u32, f64>, joint: f64, signals: Signals, p_ext: f64) -> Inputs {
     Inputs {
-        p_in: p[&s.from],
+        p_in: p[&s.from] + joint,
         p_out: p[&s.to],
         p_ext,
         signals,
@@ -369,10 +370,11 @@ impl Engine {
         }
         self.apply_icp();
         self.join_convection(dt);
-        let responses = self.responses(dt)?;
+        let jumps = self.joint_jumps();
+        let responses = self.responses(dt, &jumps)?;
         let p_new = self.node_pressures(&Bdf::new(dt, self.dt_prev), &responses, given)?;
         for (k, s) in self.net.segments.iter().enumerate() {
-            let end = ends(s, &p_new, self.signals[k], self.p_ext[k]);
+            let end = ends(s, &p_new, jumps[k], self.signals[k], self.p_ext[k]);
             if let Err(e) = self.vessels[k].step_exact(dt, &end) {
                 // the failed vessel kept its state; the ones before take their steps back
                 self.vessels[..k].iter_mut().for_each(Vessel::undo_step);
@@ -516,17 +518,7 @@ impl Engine {
     /// series is the vessel. At a junction of three or more, or where a bed of many
     /// vessels begins, the ends stay one-sided.
     fn join_convection(&mut self, dt: f64) {
-        let joint = |n: u32| match self.net.nodes.get(&n) {
-            Some(Node::Junction { incoming, outgoing })
-                if incoming.len() == 1
-                    && outgoing.len() == 1
-                    && self.net.segments[incoming[0]].n_parallel
-                        == self.net.segments[outgoing[0]].n_parallel =>
-            {
-                Some((incoming[0], outgoing[0]))
-            }
-            _ => None,
-        };
+        let joint = |n: u32| self.joint(n);
         let ghosts: Vec<[Option<f64>; 2]> = self
             .net
             .segments
@@ -545,20 +537,64 @@ impl Engine {
         }
     }
 
-    fn responses(&mut self, dt: f64) -> Result<Vec<PortResponse>, String> {
+    /// The node `n` if it is a joint of two vessels of as many in parallel: (the one
+    /// arriving, the one leaving).
+    fn joint(&self, n: u32) -> Option<(usize, usize)> {
+        match self.net.nodes.get(&n) {
+            Some(Node::Junction { incoming, outgoing })
+                if incoming.len() == 1
+                    && outgoing.len() == 1
+                    && self.net.segments[incoming[0]].n_parallel
+                        == self.net.segments[outgoing[0]].n_parallel =>
+            {
+                Some((incoming[0], outgoing[0]))
+            }
+            _ => None,
+        }
+    }
+
+    /// Each segment's jump of static pressure from a joint's node to its inlet: with
+    /// `joints: total`, ρ(u_a² − u_b²)/2 of the end velocities at the step's start (a the
+    /// vessel arriving, b this one), so that P + ρu²/2 is continuous (to the step's lag);
+    /// zero elsewhere. The joint's node pressure is the arriving vessel's.
+    fn joint_jumps(&self) -> Vec<f64> {
+        let rho = Unit::Density.from_si(self.net.rho);
+        let speed = |k: usize, j: usize| {
+            let st = self.vessels[k].state();
+            st.q[j] / st.a[j]
+        };
+        self.net
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(k, s)| match self.joint(s.from) {
+                Some((up, _)) if self.net.joints == Joints::Total => {
+                    let u_a = speed(up, self.vessels[up].n_nodes() - 1);
+                    0.5 * rho * (u_a * u_a - speed(k, 0).powi(2))
+                }
+                _ => 0.0,
+            })
+            .collect()
+    }
+
+    fn responses(&mut self, dt: f64, jumps: &[f64]) -> Result<Vec<PortResponse>, String> {
         let p = &self.p;
         self.vessels
             .iter_mut()
             .zip(&self.net.segments)
             .zip(self.signals.iter().zip(&self.p_ext))
-            .map(|((v, s), (signals, p_ext))| {
-                let bc = ends(s, p, *signals, *p_ext);
+            .zip(jumps)
+            .map(|(((v, s), (signals, p_ext)), &jump)| {
+                let bc = ends(s, p, jump, *signals, *p_ext);
                 let mut r = v
                     .port_response(dt, &bc)
                     .map_err(|e| format!("{}: {e}", s.label))?;
                 // n_parallel vessels: n times one's flows
                 r.y.iter_mut().flatten().for_each(|y| *y *= s.n_parallel);
                 r.g.iter_mut().for_each(|g| *g *= s.n_parallel);
+                // its inlet at the node's pressure + the jump: the jump's flows are constant
+                r.g[0] += r.y[0][0] * jump;
+                r.g[1] += r.y[1][0] * jump;
                 Ok(r)
             })
             .collect()
@@ -887,7 +923,8 @@ impl Engine {
             .zip(&self.net.segments)
             .zip(self.signals.iter().zip(&self.p_ext))
         {
-            let bc = ends(s, p, *signals, *p_ext);
+            // the steady state keeps the static pressure at joints (model card §4)
+            let bc = ends(s, p, 0.0, *signals, *p_ext);
             v.initialize(&bc).map_err(|e| format!("{}: {e}", s.label))?;
         }
         let steady = Bdf::steady();
@@ -957,7 +994,7 @@ mod tests {
             let given = |_| 5.0 * (1.0 + (std::f64::consts::TAU * t).sin());
             e.apply_icp();
             e.join_convection(dt);
-            let r = e.responses(dt).unwrap();
+            let r = e.responses(dt, &e.joint_jumps()).unwrap();
             let bdf = Bdf::new(dt, e.dt_prev);
             let sparse = e.node_system(&bdf, &r, &given).solve().unwrap().unwrap();
             let dense = e.node_system(&bdf, &r, &given).solve_dense().unwrap();

@@ -18,4 +18,4 @@ pub mod terminals;
 pub mod topology;
 
 pub use file::FileError;
-pub use topology::{Csf, Initial, Network, Node, Segment, Terminal, WallLaw};
+pub use topology::{Csf, Initial, Joints, Network, Node, Segment, Terminal, WallLaw};

@@ -151,6 +151,15 @@ pub enum Initial {
     Periodic,
 }
 
+/// What is continuous across a joint of two vessels (one in, one out; model card §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Joints {
+    /// The static pressure, as at every junction.
+    Static,
+    /// The total pressure P + ρu²/2 (openBF's joints, `src/conjunctions.jl`).
+    Total,
+}
+
 /// A checked network.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Network {
@@ -164,6 +173,8 @@ pub struct Network {
     pub dt_max: Option<f64>,
     /// How the network FMU starts (`solver: initial`).
     pub initial: Initial,
+    /// What a joint keeps continuous (`solver: joints`).
+    pub joints: Joints,
     /// The file's `ports`: fixed names for generated variables, (name, generated, line).
     pub ports: Vec<(String, String, usize)>,
     /// The file's `port_groups`: (name, the generated variables, line).
@@ -613,6 +624,20 @@ impl Network {
                 ))
             }
         };
+        let joints = match solver.and_then(|s| s.joints.as_ref()) {
+            None => Joints::Static,
+            Some(j) if j.as_str() == "static" => Joints::Static,
+            Some(j) if j.as_str() == "total" => Joints::Total,
+            Some(j) => {
+                return Err(FileError::at(
+                    line(j),
+                    format!(
+                        "solver: `joints` = {:?}: use `static` or `total` (pressure)",
+                        j.as_str()
+                    ),
+                ))
+            }
+        };
         let mut ports: Vec<(String, String, usize)> = file
             .ports
             .iter()
@@ -761,6 +786,7 @@ impl Network {
             nodes,
             dt_max,
             initial,
+            joints,
             ports,
             port_groups,
             tissue: Vec::new(),
