@@ -12,10 +12,14 @@ every vessel (our inlet and outlet nodes), for pressure and flow:
 - `below 10 Hz`: the same with both waveforms' harmonics above 10 Hz removed;
 - `above 10 Hz`: the share (RMS) of each waveform's variation above 10 Hz, ours / openBF's.
 
+`adan56_untapered` is ADAN56 with every vessel's Rd set to its Rp, against the same stored
+run: openBF's current solver does not taper (model card §7n), and this copy shows how
+much of ADAN56's difference that is.
+
 Writes `target/openbf_comparison/<model>.csv` and `<model>.png` (waveforms of chosen
 vessels) and prints a summary per model.
 
-    .venv/bin/python examples/openbf_comparison.py [circle_of_willis cca ibif adan56]
+    .venv/bin/python examples/openbf_comparison.py [circle_of_willis_openbf cca ibif adan56 adan56_untapered]
 """
 
 import csv
@@ -39,35 +43,59 @@ FILES = {
     "ibif": "boileau2015/ibif/ibif.yaml",
     "adan56": "boileau2015/adan56/adan56.yaml",
 }
-# the packed name of openBF's circle: the shipped networks/circle_of_willis.yaml has its own
-RENAMED = {"circle_of_willis": "circle_of_willis_openbf"}
+
+
+def untapered(text):
+    """The file with every vessel's `Rd` set to its `Rp`."""
+    rp = None
+    lines = []
+    for line in text.split("\n"):
+        m = re.match(r"\s+Rp: (\S+)", line)
+        rp = m.group(1) if m else rp
+        m = re.match(r"(\s+)Rd: ", line)
+        lines.append(f"{m.group(1)}Rd: {rp}" if m else line)
+    return "\n".join(lines)
+
+
+# copies packed under another name: (the model whose file and stored run they take, the
+# change to the file); the circle's name is the shipped networks/circle_of_willis.yaml's
+COPIES = {
+    "circle_of_willis_openbf": ("circle_of_willis", lambda text: text),
+    "adan56_untapered": ("adan56", untapered),
+}
 SHOWN = {
-    "circle_of_willis": ["1-Ascendingaorta", "12-R-int-carotidI", "22-Basilar", "24-R-MCA", "31-ACoA"],
+    "circle_of_willis_openbf": ["1-Ascendingaorta", "12-R-int-carotidI", "22-Basilar", "24-R-MCA", "31-ACoA"],
     "cca": ["common_carotid_artery"],
     "ibif": ["parent", "d1"],
     "adan56": ["aortic_arch_II", "common_carotid_R", "femoral_R_II"],
 }
+SHOWN["adan56_untapered"] = SHOWN["adan56"]
 CUT_HZ = 10.0
 PORTS = (("P", 1, "p_in"), ("P", 5, "p_out"), ("Q", 1, "q_in"), ("Q", 5, "q_out"))
 
 
+def source_of(model):
+    """The model whose file and stored run `model` takes."""
+    return COPIES.get(model, (model, None))[0]
+
+
 def fmu_of(model):
-    """Our FMU of openBF's file, packed by fmu-build unless it is there."""
-    name = RENAMED.get(model, model)
-    path = os.path.join(ROOT, "target", "fmu", f"{name}.fmu")
+    """Our FMU of openBF's file (or of a copy), packed by fmu-build unless it is there."""
+    path = os.path.join(ROOT, "target", "fmu", f"{model}.fmu")
     if os.path.exists(path):
         return path
-    source = os.path.join(ROOT, "tests", "openbf", FILES[model])
-    if model in RENAMED:
+    base = source_of(model)
+    source = os.path.join(ROOT, "tests", "openbf", FILES[base])
+    if model in COPIES:
         folder = tempfile.mkdtemp(prefix="openbf_")
         for f in os.listdir(os.path.dirname(source)):
             shutil.copy(os.path.join(os.path.dirname(source), f), folder)
-        text = open(source).read()
-        text = re.sub(r"(?m)^project_name: .*$", f"project_name: {name}", text, count=1)
+        text = COPIES[model][1](open(source).read())
+        text = re.sub(r"(?m)^project_name: .*$", f"project_name: {model}", text, count=1)
         if "inlet_file" not in text:  # its default inlet file follows the project name
             os.rename(
+                os.path.join(folder, f"{base}_inlet.dat"),
                 os.path.join(folder, f"{model}_inlet.dat"),
-                os.path.join(folder, f"{name}_inlet.dat"),
             )
         source = os.path.join(folder, os.path.basename(source))
         open(source, "w").write(text)
@@ -100,7 +128,8 @@ def high_share(y, cut, period):
 def compare(model):
     import fmpy
 
-    ref = openbf_reference.read(os.path.join(ROOT, "tests", "openbf", "reference", f"ref_{model}.jls"))
+    stored = f"ref_{source_of(model)}.jls"
+    ref = openbf_reference.read(os.path.join(ROOT, "tests", "openbf", "reference", stored))
     fmu = fmu_of(model)
     names = [f"{label}.{port}" for label in ref for _, _, port in PORTS]
     t_ref = next(iter(next(iter(ref.values())).values()))[:, 0]
@@ -189,5 +218,5 @@ def summary(model, rows):
 
 
 if __name__ == "__main__":
-    for m in sys.argv[1:] or list(FILES):
+    for m in sys.argv[1:] or ["circle_of_willis_openbf", "cca", "ibif", "adan56"]:
         summary(m, compare(m))
