@@ -14,7 +14,8 @@ project name: circle_of_willis_autoregulated
 solver:
   dt_max: 5.0e-4 # s
   coarsen: 8     # elements = M / 8, at least one
-  initial: steady # the steady state of the mean inflow: the beds' tone and tissues settle over minutes (the metabolic signal's 367 s), so no cycle repeats the one before within a periodic start's 60 cycles
+  initial: periodic # from the steady state of the mean inflow, cycles until the pressures repeat
+  periodic_tolerance: 1.0e-4 # of the largest, cycle to cycle: the beds' tone and tissues drift over minutes (the metabolic signal's 367 s), 3e-5 per cycle
 
 blood:
   rho: 1060.0 # kg/m^3

@@ -280,6 +280,15 @@ fn a_wrong_file_is_refused_with_the_line_and_the_reason() {
             ("solver:", "joints:"),
             &["`joints` = \"dynamic\"", "`static` or `total`"],
         ),
+        // a periodic start's criterion within its range
+        (
+            with(
+                "project name: bifurcation\n",
+                "project name: bifurcation\nsolver:\n  periodic_tolerance: 0.5\n",
+            ),
+            ("solver:", "periodic_tolerance:"),
+            &["`periodic_tolerance` = 0.5", "10⁻² per cycle"],
+        ),
         // a key that must be there names the vessel's first line (issue 30: was line 0)
         (
             with("  - label: d2\n    sn: 2\n", "  - sn: 2\n"),

@@ -99,15 +99,15 @@ fn a_missing_or_malformed_inlet_file_is_refused_with_the_reason() {
     assert!(e.contains("two or more samples"), "{e}");
 }
 
-#[test]
-fn the_circle_starts_in_its_periodic_state() {
-    // the shipped file starts `periodic`: the first cycle's mean efferent flows are the
-    // 20th's within 1 %
-    let (_, text) = circle();
-    let period = Inlet::parse(&text).unwrap().period();
-    let mut m = model(&text).unwrap();
+/// The six cerebral outlets' mean flows over each of the first 20 cycles of the shipped
+/// `file` (playing the published aortic inflow), from its start.
+fn twenty_cycles(file: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let (_, inlet) = circle();
+    let period = Inlet::parse(&inlet).unwrap().period();
+    let text = std::fs::read_to_string(format!("{ROOT}/networks/{file}")).unwrap();
+    let mut m = NetworkModel::from_parts(&text, &BTreeMap::from([(1, inlet)])).unwrap();
     m.build(0.0).unwrap();
-    println!("{}", m.initialised_note());
+    println!("{file}: {}", m.initialised_note());
     let iface = m.interface();
     let outs: Vec<_> = [
         "L-MCA", "R-MCA", "L-ACA-A2", "R-ACA-A2", "L-PCA-P2", "R-PCA-P2",
@@ -132,11 +132,26 @@ fn the_circle_starts_in_its_periodic_state() {
         }
         means.push(sum);
     }
+    (outs.iter().map(|v| v.name.clone()).collect(), means)
+}
+
+/// Issue 28 §2: the first cycle's mean efferent flows are the 20th's within 1 %.
+fn assert_first_cycle_periodic(file: &str) {
+    let (names, means) = twenty_cycles(file);
     for (k, (first, last)) in means[0].iter().zip(&means[19]).enumerate() {
-        assert!(
-            (first / last - 1.0).abs() < 0.01,
-            "{}: {first} against {last}",
-            outs[k].name
-        );
+        let off = first / last - 1.0;
+        println!("{file}: {} first / 20th − 1 = {off:.2e}", names[k]);
+        assert!(off.abs() < 0.01, "{}: {first} against {last}", names[k]);
     }
+}
+
+#[test]
+fn the_circle_starts_in_its_periodic_state() {
+    assert_first_cycle_periodic("circle_of_willis.yaml");
+}
+
+#[test]
+fn the_autoregulated_circle_starts_in_its_periodic_state() {
+    // its beds' slow signals drift by 3e-5 a cycle: periodic to its file's 10⁻⁴
+    assert_first_cycle_periodic("circle_of_willis_autoregulated.yaml");
 }

@@ -216,7 +216,7 @@ pub fn with_human_beds(circle: &str, bed: &str, header: &str) -> Result<String, 
     let body = retitled(
         lines,
         "circle_of_willis_autoregulated",
-        "steady # the steady state of the mean inflow: the beds' tone and tissues settle over minutes (the metabolic signal's 367 s), so no cycle repeats the one before within a periodic start's 60 cycles",
+        "periodic # from the steady state of the mean inflow, cycles until the pressures repeat\n  periodic_tolerance: 1.0e-4 # of the largest, cycle to cycle: the beds' tone and tissues drift over minutes (the metabolic signal's 367 s), 3e-5 per cycle",
         &format!("{tissues}\n"),
     );
     let mut text = format!("{header}{body}\n");
@@ -226,12 +226,14 @@ pub fn with_human_beds(circle: &str, bed: &str, header: &str) -> Result<String, 
 }
 
 /// A network file's `lines` after its header comments, its project named `project`, its
-/// `solver: initial` made `initial` (value and comment), `before` put ahead of its
-/// `network:` list; the text without trailing blank lines.
+/// `solver: initial` (and any `periodic_tolerance`) made `initial` (value and comment, and
+/// any further solver lines), `before` put ahead of its `network:` list; the text without
+/// trailing blank lines.
 fn retitled(lines: Vec<String>, project: &str, initial: &str, before: &str) -> String {
     let body: Vec<String> = lines
         .into_iter()
         .skip_while(|l| l.starts_with('#'))
+        .filter(|l| !l.trim_start().starts_with("periodic_tolerance:"))
         .map(|l| {
             if l.starts_with("project name:") {
                 format!("project name: {project}")

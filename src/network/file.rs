@@ -93,6 +93,9 @@ pub struct SolverFile {
     /// Ours: how the network FMU starts, `rest` (uniform at `p_initial`, no flow; the
     /// default) or `steady` (the steady state of the start inputs).
     pub initial: Option<At<String>>,
+    /// Ours: the periodic start's criterion, the largest change of a node pressure from
+    /// one cycle's end to the next over the largest pressure (default 10⁻⁶).
+    pub periodic_tolerance: Option<At<f64>>,
     /// Ours: what is continuous across a joint of two vessels, `static` pressure (the
     /// default) or `total` pressure, P + ρu²/2 (as openBF's joints).
     pub joints: Option<At<String>>,

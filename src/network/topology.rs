@@ -175,6 +175,9 @@ pub struct Network {
     pub initial: Initial,
     /// What a joint keeps continuous (`solver: joints`).
     pub joints: Joints,
+    /// The periodic start's criterion (`solver: periodic_tolerance`): the largest change
+    /// of a node pressure from one cycle's end to the next, over the largest pressure.
+    pub periodic_tolerance: f64,
     /// The file's `ports`: fixed names for generated variables, (name, generated, line).
     pub ports: Vec<(String, String, usize)>,
     /// The file's `port_groups`: (name, the generated variables, line).
@@ -204,6 +207,7 @@ const REFLECTION: Range = Range::new(-1.0, 1.0, "a reflection coefficient, −1 
 const N_PARALLEL: Range = Range::new(1.0, 1e10, "1 to 10¹⁰ vessels");
 const DENSITY: Range = Range::new(500.0, 2000.0, "densities of 500 to 2000 kg/m³");
 const VISCOSITY: Range = Range::new(1e-4, 0.1, "viscosities of 0.1 to 100 mPa·s");
+const PERIODIC: Range = Range::new(1e-12, 1e-2, "changes of 10⁻¹² to 10⁻² per cycle");
 
 /// `value` within `range`, else the line and the reason naming `what`.
 fn ranged(v: &At<f64>, range: Range, what: &str, label: &str) -> Result<f64, FileError> {
@@ -624,6 +628,11 @@ impl Network {
                 ))
             }
         };
+        let periodic_tolerance = solver
+            .and_then(|s| s.periodic_tolerance.as_ref())
+            .map(|t| ranged(t, PERIODIC, "periodic_tolerance", "solver"))
+            .transpose()?
+            .unwrap_or(1e-6);
         let joints = match solver.and_then(|s| s.joints.as_ref()) {
             None => Joints::Static,
             Some(j) if j.as_str() == "static" => Joints::Static,
@@ -787,6 +796,7 @@ impl Network {
             dt_max,
             initial,
             joints,
+            periodic_tolerance,
             ports,
             port_groups,
             tissue: Vec::new(),
