@@ -14,7 +14,8 @@ use self_regulated_vessel::network::engine::{Engine, STEADY_BUDGET};
 use self_regulated_vessel::network::inlet::Inlet;
 use self_regulated_vessel::network::{Network, Node, Terminal};
 use self_regulated_vessel::params::Params;
-use self_regulated_vessel::units::Unit;
+use self_regulated_vessel::units::{Unit, MMHG};
+use self_regulated_vessel::vessel::Signals;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -134,6 +135,7 @@ fn at_its_steady_state_mass_the_csf_and_every_tissue_balance() {
     let mut e = Engine::new(net.clone(), &Params::default(), 5e-4).unwrap();
     e.at_rest(0.0).unwrap();
     let iterations = e.steady(&|n| if n == node { q_mean } else { 0.0 }).unwrap();
+    println!("the steady start: {iterations} Newton iterations");
     // the steady start's bound leaves a sweep's harder points 3 times the room (150 here)
     assert!(
         iterations <= STEADY_BUDGET / 3,
@@ -178,5 +180,34 @@ fn at_its_steady_state_mass_the_csf_and_every_tissue_balance() {
             "{}: {balance}",
             e.network().segments[of.segment].label
         );
+    }
+}
+
+/// The sweep of 2026-12-24 (model card §1d) found the start refused at PCO₂ 33.4-33.8 mmHg
+/// with the sympathetic input 0.035-0.045: an outer iteration's new ICP and tissues put
+/// the node pressures four pressure scales away, and Newton steps of a tenth of the scale
+/// took 37 of its 40 iterations to walk there. Its steps now grow while they make
+/// progress.
+#[test]
+fn the_start_converges_where_the_sweep_found_it_refused() {
+    let net = shipped();
+    let inlet = Inlet::parse(&read("data/alastruey2007/inlet.csv")).unwrap();
+    let q_mean = inlet.mean() / Unit::Flow.si_per_cgs();
+    for (pco2, sympathetic) in [(33.6, 0.04)] {
+        let mut e = Engine::new(net.clone(), &Params::default(), 5e-4).unwrap();
+        for k in 0..net.segments.len() {
+            let s = Signals {
+                p_co2_arterial: pco2 * MMHG,
+                sympathetic,
+                ..Signals::default()
+            };
+            e.set_signals(k, s);
+        }
+        e.at_rest(0.0).unwrap();
+        let iterations = e
+            .steady(&|n| if n == 1 { q_mean } else { 0.0 })
+            .unwrap_or_else(|why| panic!("PCO₂ {pco2} mmHg, sympathetic {sympathetic}: {why}"));
+        // within the start's bound (steady() refuses beyond it): measured 198
+        println!("PCO₂ {pco2} mmHg, sympathetic {sympathetic}: {iterations} iterations");
     }
 }

@@ -850,6 +850,12 @@ impl Engine {
             self.node_pressures(&Bdf::steady(), &first, given)?
         };
         const MAX_ITER: usize = 40;
+        // the most a Newton step may move a node: a tenth of the scale, doubled after each
+        // step that made progress (the next step shorter), halved back after one that did
+        // not, so that a long way (an outer iteration's new ICP or tissue) is walked in a
+        // few steps, not in steps of a tenth
+        let mut reach = 0.1 * scale;
+        let mut last_step = 0.0;
         for iter in 1..=MAX_ITER {
             if iter > left {
                 return Err(format!(
@@ -858,12 +864,19 @@ impl Engine {
             }
             let r = self.steady_responses(&p, 1e-6 * scale)?;
             let next = self.node_pressures(&Bdf::steady(), &r, given)?;
-            // a Newton step, at most a tenth of the scale at a node
             let step = next
                 .iter()
                 .map(|(n, x)| (x - p[n]).abs())
                 .fold(0.0, f64::max);
-            let damp = (0.1 * scale / step).min(1.0);
+            if iter > 1 {
+                reach = if step < last_step {
+                    (2.0 * reach).min(10.0 * scale)
+                } else {
+                    (0.5 * reach).max(0.1 * scale)
+                };
+            }
+            last_step = step;
+            let damp = (reach / step).min(1.0);
             for (n, x) in next {
                 let old = p[&n];
                 p.insert(n, old + damp * (x - old));
