@@ -389,6 +389,9 @@ impl Engine {
         self.dt_prev = Some(dt);
         self.time += dt;
         self.advance_skull(dt);
+        // the outlets and the skull's segments at the ICP the step ends with, as a state
+        // restored between steps has them (`set_state`): outputs read between steps agree
+        self.apply_icp();
         for (k, of) in self.net.tissue.iter().enumerate() {
             // one backward-Euler step of its O₂ balance with the flow that perfuses it
             let q = self.flow(of.segment, self.vessels[of.segment].n_nodes() - 1);
