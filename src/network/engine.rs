@@ -356,7 +356,10 @@ impl Engine {
         self.time = s.time;
         self.skull = s.skull.clone();
         self.shared_tissue = s.tissue.clone();
-        self.apply_icp();
+        // the skull's segments outside at its ICP; the outlets are restored as they were
+        // saved (their collapse at the ICP their last step began with, which their
+        // q_venous reads), so that the outputs read now are those read at the save
+        self.apply_icp_to_segments();
         self.apply_tissue();
         Ok(())
     }
@@ -389,9 +392,6 @@ impl Engine {
         self.dt_prev = Some(dt);
         self.time += dt;
         self.advance_skull(dt);
-        // the outlets and the skull's segments at the ICP the step ends with, as a state
-        // restored between steps has them (`set_state`): outputs read between steps agree
-        self.apply_icp();
         for (k, of) in self.net.tissue.iter().enumerate() {
             // one backward-Euler step of its O₂ balance with the flow that perfuses it
             let q = self.flow(of.segment, self.vessels[of.segment].n_nodes() - 1);
@@ -406,8 +406,21 @@ impl Engine {
     /// collapsing against it, forming CSF while the compartment is on (nothing without a
     /// skull).
     fn apply_icp(&mut self) {
+        self.apply_icp_to_segments();
         let Some(skull) = &self.skull else { return };
         let icp = skull.icp;
+        for (n, r_f) in skull.nodes.iter().zip(&skull.r_f) {
+            if let Some(o) = self.outlets.get_mut(n) {
+                o.set_skull(icp, skull.csf.map(|_| *r_f));
+            }
+        }
+    }
+
+    /// Every segment in the skull at the ICP outside.
+    fn apply_icp_to_segments(&mut self) {
+        let Some(icp) = self.skull.as_ref().map(|k| k.icp) else {
+            return;
+        };
         for (p, _) in self
             .p_ext
             .iter_mut()
@@ -415,11 +428,6 @@ impl Engine {
             .filter(|(_, i)| **i)
         {
             *p = icp;
-        }
-        for (n, r_f) in skull.nodes.iter().zip(&skull.r_f) {
-            if let Some(o) = self.outlets.get_mut(n) {
-                o.set_skull(icp, skull.csf.map(|_| *r_f));
-            }
         }
     }
 
