@@ -826,8 +826,9 @@ impl NetworkModel {
 
     /// From the steady state, whole cycles of the inlet files (the longest period) until
     /// no node pressure moves by more than the file's `periodic_tolerance` (default 10⁻⁶)
-    /// of the largest from one cycle's end to the next; the engine's time then back to 0, a cycle's beginning. The cycles run (none
-    /// where no inlet plays its file: the steady start alone).
+    /// of the largest from one cycle's end to the next; the engine's time then back to 0,
+    /// a cycle's beginning. The cycles run (none where no inlet plays its file: the steady
+    /// start alone).
     fn run_into_periodic(&self, engine: &mut Engine) -> Result<usize, String> {
         const MAX_CYCLES: usize = 60;
         let period = self

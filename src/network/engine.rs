@@ -569,6 +569,10 @@ impl Engine {
     /// vessel arriving, b this one), so that P + ρu²/2 is continuous (to the step's lag);
     /// zero elsewhere. The joint's node pressure is the arriving vessel's.
     fn joint_jumps(&self) -> Vec<f64> {
+        let n = self.net.segments.len();
+        if self.net.joints == Joints::Static {
+            return vec![0.0; n];
+        }
         let rho = Unit::Density.from_si(self.net.rho);
         let speed = |k: usize, j: usize| {
             let st = self.vessels[k].state();
@@ -579,11 +583,11 @@ impl Engine {
             .iter()
             .enumerate()
             .map(|(k, s)| match self.joint(s.from) {
-                Some((up, _)) if self.net.joints == Joints::Total => {
-                    let u_a = speed(up, self.vessels[up].n_nodes() - 1);
-                    0.5 * rho * (u_a * u_a - speed(k, 0).powi(2))
+                Some((up, _)) => {
+                    let (u_a, u_b) = (speed(up, self.vessels[up].n_nodes() - 1), speed(k, 0));
+                    0.5 * rho * (u_a * u_a - u_b * u_b)
                 }
-                _ => 0.0,
+                None => 0.0,
             })
             .collect()
     }
