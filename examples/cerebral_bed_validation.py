@@ -35,6 +35,7 @@ from fmpy import extract, simulate_fmu
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "examples"))
 from cerebral_bed import BED_FMU, BedFMU, sympathetic_activity  # noqa: E402
+import whole_body as wb  # noqa: E402
 
 MMHG = 133.322
 P_VC = 0.0059 * 329.78  # the loop's vena-caval pressure at its start [mmHg]
@@ -87,7 +88,6 @@ def plateau(maps, cbf, q90):
 def ari(values, rule=False, fmu=BED_FMU):
     """The thigh-cuff ARI of the bed FMU in the whole-body loop (whole_body.py's protocol),
     and the beat means; with `rule`, the sympathetic input follows the surge rule."""
-    import whole_body as wb
     wb.BEDS["_validation"] = (lambda: BedFMU(fmu=fmu, values=values, surge_rule=rule), True, None)
     loop = wb.Loop(bed="_validation")
     t_release, h = 20.0, 1e-3
@@ -124,7 +124,9 @@ def main(with_ari=True, fmu=BED_FMU):
         index, bm = ari(values, rule, fmu) if with_ari else (float("nan"), None)
         curves[name], cuffs[name] = (maps, cbf / q90), bm
         rows.append({"mechanisms": name, **{f"s_{int(m)}": sens[m] for m in FALLS + RISES},
-                     "plateau_lo": lo, "plateau_hi": hi, "ari": index, "co2_pct_per_mmHg": reactivity,
+                     "plateau_lo": lo, "plateau_hi": hi, "ari": index,
+                     "ari_of_static_fall": wb.template_for_static_sensitivity(sens[70.0]),
+                     "co2_pct_per_mmHg": reactivity,
                      "cbf_rest_mL_min": q_rest * 60.0, "icp_rest_mmHg": icp, "po2_tissue_rest_mmHg": po2})
         print(f"{name:12} " + " ".join(f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}"
                                        for k, v in rows[-1].items() if k != "mechanisms")
@@ -135,13 +137,14 @@ def main(with_ari=True, fmu=BED_FMU):
         for r in rows:
             f.write(",".join(str(r[k]) for k in keys) + "\n")
     with open(out / "validation.md", "w") as f:
-        f.write("| mechanisms | 90→70 | 90→60 | 90→110 | 90→130 | 90→150 | ±5 % plateau [mmHg] | ARI | CO₂ [%/mmHg] "
-                "| CBF at rest [mL/min] | ICP [mmHg] | tissue PO₂ [mmHg] |\n")
-        f.write("|" + "---|" * 12 + "\n")
+        f.write("| mechanisms | 90→70 | 90→60 | 90→110 | 90→130 | 90→150 | ±5 % plateau [mmHg] | ARI "
+                "| ARI of the static fall | CO₂ [%/mmHg] | CBF at rest [mL/min] | ICP [mmHg] "
+                "| tissue PO₂ [mmHg] |\n")
+        f.write("|" + "---|" * 13 + "\n")
         for r in rows:
             f.write(f"| {r['mechanisms']} | {r['s_70']:.2f} | {r['s_60']:.2f} | {r['s_110']:.2f} | "
                     f"{r['s_130']:.2f} | {r['s_150']:.2f} | {r['plateau_lo']:.0f}-{r['plateau_hi']:.0f} | "
-                    f"{r['ari']} | {r['co2_pct_per_mmHg']:.2f} | {r['cbf_rest_mL_min']:.0f} | "
+                    f"{r['ari']} | {r['ari_of_static_fall']} | {r['co2_pct_per_mmHg']:.2f} | {r['cbf_rest_mL_min']:.0f} | "
                     f"{r['icp_rest_mmHg']:.1f} | {r['po2_tissue_rest_mmHg']:.1f} |\n")
     name = pathlib.Path(fmu).name
     figure(curves, cuffs, figures, name)
@@ -196,7 +199,6 @@ def generations_figure(unzipped, folder, name):
 def tiecks_fit(bm, t_release=20.0, ccp=12.0, window=30.0):
     """The ARI of the beat means `bm` and its Tiecks template's flow (relative to the
     baseline) on the fit's 10 Hz grid (whole_body.autoregulation_index's fit)."""
-    import whole_body as wb
     index, _ = wb.autoregulation_index(bm[:, 0], bm[:, 1], bm[:, 2], t_release, ccp, window)
     fs = 10.0
     tt = np.arange(t_release, t_release + window, 1 / fs)
@@ -228,7 +230,6 @@ def figure(curves, cuffs, folder, name):
     ax.legend(fontsize=7, loc="upper left")
     if panels == 2:
         ax = axes[0][1]
-        import whole_body as wb
         for k, (name, bm) in enumerate(cuffs.items()):
             if bm is not None:
                 base = bm[(bm[:, 0] > 15) & (bm[:, 0] < 20), 2].mean()

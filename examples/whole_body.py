@@ -267,6 +267,20 @@ def tiecks_response(dp, fs, t_const, damping, gain):
     return out
 
 
+def template_static_sensitivity(gain, map0=90.0, ccp=12.0):
+    """The static sensitivity (ΔCBF/CBF₀)/(ΔMAP/MAP₀) at which Tiecks' template of gain K
+    settles under a sustained step of MAP from map0: at rest x1 = 2 D x2 and x2 = dP, so
+    the flow tends to 1 + (1 − K) dP with dP = ΔMAP/(MAP₀ − CCP), whatever T and D."""
+    return (1.0 - gain) * map0 / (map0 - ccp)
+
+
+def template_for_static_sensitivity(sensitivity, map0=90.0, ccp=12.0):
+    """The template (ARI 0..9) whose settled response is nearest a static sensitivity: the
+    ARI of a bed whose flow has reached its static value within the cuff's fit window."""
+    s = [template_static_sensitivity(k, map0, ccp) for _, _, k in TIECKS]
+    return int(np.argmin(np.abs(np.array(s) - sensitivity)))
+
+
 def baseline(t, y, t_release, period=SMITH["period"]):
     """Mean of the last three samples (beat means, timed at their beats' middle) of beats
     that ended before the release."""

@@ -71,6 +71,21 @@ def test_the_autoregulation_index_recovers_a_template(index):
     assert ari == index, (ari, errors)
 
 
+@pytest.mark.parametrize("index", range(10))
+def test_a_template_settles_at_its_static_sensitivity(index):
+    """Under a sustained 20 mmHg fall from 90 mmHg, Tiecks's template `index` settles at
+    1 + (1 − K) dP, the static sensitivity template_static_sensitivity gives, and the
+    template nearest that sensitivity is `index` again."""
+    t_const, damping, gain = wb.TIECKS[index]
+    fs, dp = 10.0, -20.0 / (90.0 - 12.0)
+    flow = wb.tiecks_response(np.full(int(600 * fs), dp), fs, t_const, damping, gain)
+    settled = (flow[-1] - 1.0) / (-20.0 / 90.0)
+    if index > 0:  # ARI 0 has no damping: x2 never settles, but K = 0 ignores it
+        assert abs(flow[-1] - flow[-10]) < 1e-12
+    assert settled == pytest.approx(wb.template_static_sensitivity(gain), rel=1e-9)
+    assert wb.template_for_static_sensitivity(settled) == index
+
+
 def test_the_autoregulatory_gain_is_0_for_a_pressure_passive_bed_and_1_for_perfect_regulation():
     maps = np.array([50.0, 70.0, 90.0, 120.0, 160.0])
     p_vc, p_out = np.full(5, 5.0), 5.0 + 0.5 * (maps - 5.0)
