@@ -76,7 +76,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         checksum += v.state().q[0];
     }
     println!(
-        "{wall} wall, {elements} elements, {steps} steps, sum of q_in = {checksum:.12e} cm³/s"
+        "{wall} wall, {elements} elements, {steps} steps, sum of q_in = {checksum:.17e} cm³/s"
     );
     Ok(())
 }

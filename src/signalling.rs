@@ -32,7 +32,7 @@ impl Activation {
     /// NaN-free for any x ≥ 0 and any finite K, n > 0 (n = 521.5 and K = 6413 overflow
     /// xⁿ, Kⁿ if computed directly).
     pub fn eval(&self, x: f64) -> f64 {
-        Hill::new(self).eval(x)
+        Hill::new(self).eval(x, &mut LnMemo::default())
     }
 
     /// χ₀ (below 1, so that χ rises from χ(0) = χ₀ to χ(1) = 1).
@@ -86,23 +86,26 @@ impl Hill {
 
     /// χ(x) of eq 3.9, with χ(0) = χ₀ and χ(1) = 1 (eq 3.10). Negative x counts as 0;
     /// NaN propagates.
-    fn eval(&self, x: f64) -> f64 {
+    /// NaN propagates. ln x from `memo` (shared with the Hill function evaluated before,
+    /// if it had the same input).
+    fn eval(&self, x: f64, memo: &mut LnMemo) -> f64 {
         if x.is_nan() {
             return f64::NAN;
         }
         if x <= 0.0 {
             return self.chi0;
         }
-        self.chi0 + (1.0 - self.chi0) * self.gain(x)
+        self.chi0 + (1.0 - self.chi0) * self.gain(memo.ln(x))
     }
 
     /// (1 + Kⁿ) xⁿ/(xⁿ + Kⁿ) = (1 + Kⁿ)/(1 + e^w), w = n ln(K/x), with one `exp` of
     /// −|w| ≤ 0 (no overflow); in logs ([`Hill::ln_gain`]) where 1 + Kⁿ overflows.
-    fn gain(&self, x: f64) -> f64 {
+    /// Of `lx` = ln x.
+    fn gain(&self, lx: f64) -> f64 {
         if !self.one_plus_kn.is_finite() {
-            return self.ln_gain(x).exp();
+            return self.ln_gain(lx).exp();
         }
-        let w = self.n * (self.ln_k - x.ln());
+        let w = self.n * (self.ln_k - lx);
         let y = (-w.abs()).exp();
         let sigmoid = if w >= 0.0 {
             y / (1.0 + y)
@@ -115,8 +118,7 @@ impl Hill {
     /// ln[(1 + Kⁿ) xⁿ/(xⁿ + Kⁿ)] = softplus(u) − softplus(w), u = n ln K,
     /// w = n ln(K/x), softplus(z) = max(z, 0) + ln(1 + e^−|z|). The difference of the
     /// max terms is taken case-wise (u − w = n ln x exactly) to avoid ∞ − ∞.
-    fn ln_gain(&self, x: f64) -> f64 {
-        let lx = x.ln();
+    fn ln_gain(&self, lx: f64) -> f64 {
         let (u, w) = (self.u, self.n * (self.ln_k - lx));
         let head = match (u >= 0.0, w >= 0.0) {
             (true, true) => self.n * lx,
@@ -125,6 +127,34 @@ impl Hill {
             (false, false) => 0.0,
         };
         head + self.tail_u - tail(w)
+    }
+}
+
+/// The last input of a Hill function and its logarithm: consecutive Hill functions of
+/// one input (χ0-χ2 of the pressure, χ3-χ4 of ROK) share one `ln`.
+#[derive(Debug, Clone, Copy)]
+struct LnMemo {
+    x: f64,
+    ln: f64,
+}
+
+impl Default for LnMemo {
+    /// Of no input (NaN never equals one).
+    fn default() -> Self {
+        LnMemo {
+            x: f64::NAN,
+            ln: f64::NAN,
+        }
+    }
+}
+
+impl LnMemo {
+    /// ln x, computed unless x is the last input.
+    fn ln(&mut self, x: f64) -> f64 {
+        if x != self.x {
+            *self = LnMemo { x, ln: x.ln() };
+        }
+        self.ln
     }
 }
 
@@ -417,8 +447,8 @@ impl Network {
     }
 
     /// χᵢ of an input clamped to [0, 1] (module-level decision), so χᵢ ∈ [χ₀, 1].
-    fn chi(&self, i: usize, x: f64) -> f64 {
-        self.hill[i].eval(x.clamp(0.0, 1.0))
+    fn chi(&self, i: usize, x: f64, memo: &mut LnMemo) -> f64 {
+        self.hill[i].eval(x.clamp(0.0, 1.0), memo)
     }
 
     fn pbar(&self, pressure: f64) -> f64 {
@@ -426,26 +456,37 @@ impl Network {
     }
 
     /// Rate of state `i` at normalised pressure `pbar`, using only x[j] for j < i, with an
-    /// extrinsic signal's [`Modulation`] (none: the thesis's network, untouched).
-    fn rate_at(&self, pbar: f64, m: Modulation, iv: Interventions, x: &State, i: usize) -> Rate {
+    /// extrinsic signal's [`Modulation`] (none: the thesis's network, untouched); `memo`
+    /// carries the last Hill input's ln from the rate before (evaluate the states in
+    /// order with one memo).
+    fn rate_at(
+        &self,
+        pbar: f64,
+        m: Modulation,
+        iv: Interventions,
+        x: &State,
+        i: usize,
+        memo: &mut LnMemo,
+    ) -> Rate {
         let p = &self.params;
+        let mut chi = |k: usize, x: f64| self.chi(k, x, memo);
         let cf = |v: f64| if iv.calcium_free { 0.0 } else { v };
         let relax = |a: f64| Rate::Linear { a, b: 1.0 };
         match i {
-            CA => relax(self.chi(0, pbar)),              // eq 3.12
+            CA => relax(chi(0, pbar)),                   // eq 3.12
             ROK if iv.h1152 => Rate::Fixed(p.h1152_rok), // ch. 4.3.1
             // eq 3.13; a shear signal pushes the drive towards 1 (none: untouched)
-            ROK => relax(cf(towards_one(self.chi(1, pbar), m.rok))),
+            ROK => relax(cf(towards_one(chi(1, pbar), m.rok))),
             PHSP27 if iv.gf109203x => Rate::Fixed(p.gf_phsp27), // ch. 4.3.1
-            PHSP27 => relax(towards_one(self.chi(2, pbar), m.phsp27)), // eq 3.14
-            PMLCP => relax(cf(self.chi(3, x[ROK]))),            // eq 3.15
-            PCOFILIN => relax(self.chi(4, x[ROK])),             // eq 3.16
+            PHSP27 => relax(towards_one(chi(2, pbar), m.phsp27)), // eq 3.14
+            PMLCP => relax(cf(chi(3, x[ROK]))),                 // eq 3.15
+            PCOFILIN => relax(chi(4, x[ROK])),                  // eq 3.16
             PLC20 => {
                 // eq 3.17: τ ξ5' = χ5 (1 − ξ5) − (1 − χ6) ξ5
-                let c5 = cf(self.chi(5, x[CA]));
+                let c5 = cf(chi(5, x[CA]));
                 // a signal's Ca2+ desensitisation scales χ5 (none: the thesis's, untouched)
                 let c5 = if m.lc20 == 1.0 { c5 } else { c5 * m.lc20 };
-                let c6 = self.chi(6, x[PMLCP]);
+                let c6 = chi(6, x[PMLCP]);
                 Rate::Linear {
                     a: c5,
                     b: c5 + (1.0 - c6),
@@ -453,7 +494,7 @@ impl Network {
             }
             // eq 3.18: (1 − χ7) OR (1 − χ8) = 1 − χ7 χ8
             GACTIN => {
-                let polymerising = self.chi(7, x[PCOFILIN]) * self.chi(8, x[PHSP27]);
+                let polymerising = chi(7, x[PCOFILIN]) * chi(8, x[PHSP27]);
                 // a signal's actin depolymerisation scales it (none: untouched)
                 let polymerising = if m.f_actin == 1.0 {
                     polymerising
@@ -470,7 +511,8 @@ impl Network {
     /// `pressure` in dyn/cm².
     pub fn rates(&self, pressure: f64, iv: Interventions, x: &State) -> [Rate; 7] {
         let pb = self.pbar(pressure);
-        std::array::from_fn(|i| self.rate_at(pb, Modulation::NONE, iv, x, i))
+        let mut memo = LnMemo::default();
+        std::array::from_fn(|i| self.rate_at(pb, Modulation::NONE, iv, x, i, &mut memo))
     }
 
     /// Exact steady state (ξ' = 0), solved in topological order. `pressure` in dyn/cm².
@@ -482,8 +524,9 @@ impl Network {
     pub fn steady_state_with(&self, pressure: f64, m: Modulation, iv: Interventions) -> State {
         let pb = self.pbar(pressure);
         let mut x = [0.0; 7];
+        let mut memo = LnMemo::default();
         for i in 0..7 {
-            x[i] = self.rate_at(pb, m, iv, &x, i).steady();
+            x[i] = self.rate_at(pb, m, iv, &x, i, &mut memo).steady();
         }
         x
     }
@@ -514,8 +557,9 @@ impl Network {
         iv: Interventions,
     ) {
         let pb = self.pbar(pressure);
+        let mut memo = LnMemo::default();
         for i in 0..7 {
-            let rate = self.rate_at(pb, m, iv, state, i);
+            let rate = self.rate_at(pb, m, iv, state, i, &mut memo);
             state[i] = rate.advance_decayed(state[i], decays.h[i], decays.e[i]);
         }
     }
