@@ -26,7 +26,7 @@
 //! (`transient.rs`), and then leaves the controller's step as it was (issue 18). The tone's
 //! slower states (signalling, sliding) enter only through the areas they move.
 
-use super::{check_step, Inputs, State, Vessel, VesselError, MAX_STEP_RATIO, MAX_SUBSTEPS};
+use super::{check_step, Before, Inputs, State, Vessel, VesselError, MAX_STEP_RATIO, MAX_SUBSTEPS};
 use crate::units::MMHG;
 
 /// Smallest internal step the controller shrinks to after rejections [s] (a call shorter
@@ -120,7 +120,7 @@ impl Vessel {
             }
             let merge = forced && self.is_short(this);
             let before = self.state.clone();
-            let failure = match self.substep(this, &bc, merge) {
+            let failure = match self.substep(this, &bc, merge, Before::Recycle) {
                 Ok(()) => {
                     let norm = error_norm(&before, &self.state, this, rtol);
                     let factor = (0.9 / norm.max(1e-12).sqrt()).clamp(0.2, MAX_STEP_RATIO);

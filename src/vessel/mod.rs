@@ -43,6 +43,7 @@ pub use adaptive::{StepStats, MIN_DT};
 pub use outputs::Outputs;
 pub use port::PortResponse;
 pub use state::{Inputs, Signals, State};
+use transient::Before;
 pub use transient::{tiny_after, SHORT_RATIO, TINY_RATIO};
 
 pub use steady::{MAX_CONTINUATION_SUBSTEPS, MAX_STEADY_ITERATIONS, STEADY_EVALUATIONS_PER_NODE};
@@ -443,11 +444,19 @@ impl Vessel {
     /// chokes (flow limitation), which the model cannot represent.
     fn check_subcritical(&self) -> Result<(), VesselError> {
         let st = &self.state;
-        for j in 0..st.a.len() {
-            let c = (st.a[j] / (self.params.blood.rho * st.c[j])).sqrt();
-            let index = (st.q[j] / st.a[j]).abs() / c;
+        self.check_subcritical_of((0..st.a.len()).map(|j| (st.a[j], st.c[j], st.q[j])))
+    }
+
+    /// [`Vessel::check_subcritical`] of the nodes' (A, C_A, Q).
+    fn check_subcritical_of(
+        &self,
+        nodes: impl Iterator<Item = (f64, f64, f64)>,
+    ) -> Result<(), VesselError> {
+        for (node, (a, c_a, q)) in nodes.enumerate() {
+            let c = (a / (self.params.blood.rho * c_a)).sqrt();
+            let index = (q / a).abs() / c;
             if index.is_nan() || index >= 1.0 {
-                return Err(VesselError::Supercritical { node: j, index });
+                return Err(VesselError::Supercritical { node, index });
             }
         }
         Ok(())
@@ -488,24 +497,38 @@ impl Vessel {
     /// [`Vessel::undo_step`] takes a successful one back.
     pub fn step_exact(&mut self, dt: f64, end: &Inputs) -> Result<(), VesselError> {
         check_step(dt, end, &end.rate_towards(end, 1.0))?;
-        self.backup.clone_from(&self.state);
-        if let Err(e) = self.substep(dt, end, false) {
-            std::mem::swap(&mut self.state, &mut self.backup);
-            return Err(e);
-        }
-        Ok(())
+        self.substep(dt, end, false, Before::Keep)
     }
 
     pub fn step(&mut self, h: f64, start: &Inputs, rate: &Inputs) -> Result<(), VesselError> {
         check_step(h, start, rate)?;
         self.substeps(h)?;
-        self.backup.clone_from(&self.state);
         let t0 = self.state.time;
-        if let Err(e) = self.ramped_substeps(h, start, rate) {
-            std::mem::swap(&mut self.state, &mut self.backup);
+        // the first internal step keeps the state before it in the backup (a failed one
+        // changes nothing); after it, a failure takes the backup back
+        let mut kept = false;
+        if let Err(e) = self.ramped_substeps(h, start, rate, &mut kept) {
+            if kept {
+                std::mem::swap(&mut self.state, &mut self.backup);
+            }
             return Err(e);
         }
         self.state.time = t0 + h;
+        Ok(())
+    }
+
+    /// One internal step of [`Vessel::step`]: the first keeps the state before it
+    /// (`kept` then turns true).
+    fn step_part(
+        &mut self,
+        dt: f64,
+        bc: &Inputs,
+        merge: bool,
+        kept: &mut bool,
+    ) -> Result<(), VesselError> {
+        let before = if *kept { Before::Recycle } else { Before::Keep };
+        self.substep(dt, bc, merge, before)?;
+        *kept = true;
         Ok(())
     }
 
@@ -518,6 +541,7 @@ impl Vessel {
         h: f64,
         start: &Inputs,
         rate: &Inputs,
+        kept: &mut bool,
     ) -> Result<(), VesselError> {
         let mut t = 0.0;
         loop {
@@ -525,11 +549,16 @@ impl Vessel {
             let k = self.substeps(rest)?;
             let even = rest / k;
             if k == 1.0 && self.is_tiny(rest) {
+                // in place: the backup needs the state before, if no step kept it
+                if !*kept {
+                    self.backup.clone_from(&self.state);
+                    *kept = true;
+                }
                 self.tiny_step(rest, &start.advanced(rate, h));
                 return Ok(());
             }
             if k == 1.0 && self.is_short(rest) {
-                return self.substep(rest, &start.advanced(rate, h), true);
+                return self.step_part(rest, &start.advanced(rate, h), true, kept);
             }
             let limit = self
                 .state
@@ -538,12 +567,12 @@ impl Vessel {
             if even <= limit {
                 for i in 1..=k as u64 {
                     let bc = start.advanced(rate, t + i as f64 * even);
-                    self.substep(even, &bc, false)?;
+                    self.step_part(even, &bc, false, kept)?;
                 }
                 return Ok(());
             }
             t += limit;
-            self.substep(limit, &start.advanced(rate, t), false)?;
+            self.step_part(limit, &start.advanced(rate, t), false, kept)?;
         }
     }
 }
@@ -566,6 +595,51 @@ mod tests {
             p_ext: 0.0,
             interventions: iv,
             signals: Default::default(),
+        }
+    }
+
+    /// A vessel 20 internal steps into the thesis's ramp (a moving state).
+    fn moving() -> Vessel {
+        let mut v = Vessel::new(Params::default()).unwrap();
+        v.initialize(&crate::scenario::inputs(0.0)).unwrap();
+        for k in 0..20 {
+            let (a, r) = crate::scenario::start_and_rate(
+                k as f64 * crate::scenario::DT,
+                crate::scenario::DT,
+            );
+            v.step(crate::scenario::DT, &a, &r).unwrap();
+        }
+        v
+    }
+
+    #[test]
+    fn a_failed_step_changes_nothing_and_a_step_is_undone_to_the_bit() {
+        // the first internal step keeps the state before it in the backup, without a
+        // copy: undoing a step of one and of several internal steps restores it exactly
+        for substeps in [1.0, 3.0] {
+            let mut v = moving();
+            let before = v.state().clone();
+            let h = substeps * v.params.numerics.dt_max;
+            let (a, r) = crate::scenario::start_and_rate(before.time, h);
+            v.step(h, &a, &r).unwrap();
+            assert_ne!(*v.state(), before);
+            v.undo_step();
+            assert_eq!(*v.state(), before, "{substeps} internal steps");
+        }
+        // a step that fails in its first internal step (choked flow: 1000 mmHg across
+        // the vessel at once) or in its third (the first of four, to 295 mmHg, flows)
+        // leaves the state as it was, and the vessel steps on
+        for substeps in [1.0, 4.0] {
+            let mut v = moving();
+            let before = v.state().clone();
+            let h = substeps * v.params.numerics.dt_max;
+            let start = bc(60.0, 59.0, Interventions::default());
+            let end = bc(1000.0, -50.0, Interventions::default());
+            let failed = v.step(h, &start, &start.rate_towards(&end, h));
+            assert!(failed.is_err(), "{substeps}: {failed:?}");
+            assert_eq!(*v.state(), before, "{substeps} internal steps");
+            let (a, r) = crate::scenario::start_and_rate(before.time, h);
+            v.step(h, &a, &r).unwrap();
         }
     }
 

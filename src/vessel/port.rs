@@ -143,7 +143,8 @@ mod tests {
     /// The end flows after one full internal step to `bc`.
     fn stepped(v: &Vessel, dt: f64, bc: &Inputs) -> [f64; 2] {
         let mut w = v.clone();
-        w.substep(dt, bc, false).unwrap();
+        w.substep(dt, bc, false, crate::vessel::Before::Recycle)
+            .unwrap();
         let n = w.state.q.len() - 1;
         [w.state.q[0], w.state.q[n]]
     }

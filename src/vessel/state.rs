@@ -212,6 +212,54 @@ pub struct State {
 // Clone by hand for `clone_from`, which reuses the vectors' memory (the backup of every
 // step, [`Vessel::step`], allocates nothing). The pattern names every field without `..`,
 // so a new field does not compile until it is copied here too.
+impl State {
+    /// From `old`, what an internal step's in-place update keeps of the state before it:
+    /// every scalar, and A, Q (a regular step moves them to step n − 1) or, for a `merge`
+    /// (a short step), A and Q of step n − 1. Everything else the update overwrites.
+    pub(super) fn keep_from(&mut self, old: &State, merge: bool) {
+        let State {
+            time,
+            p: _,
+            q,
+            a,
+            c: _,
+            r_inner: _,
+            r_outer: _,
+            p_ext,
+            a_prev,
+            q_prev,
+            dt_prev,
+            dt_next,
+            p_z,
+            po2,
+            met_a,
+            wk,
+            inputs,
+            xi: _,
+            sliding: _,
+            a_rate: _,
+            merged,
+        } = old;
+        if merge {
+            self.a_prev.clone_from(a_prev);
+            self.q_prev.clone_from(q_prev);
+        } else {
+            self.a.clone_from(a);
+            self.q.clone_from(q);
+        }
+        self.time = *time;
+        self.p_ext = *p_ext;
+        self.dt_prev = *dt_prev;
+        self.dt_next = *dt_next;
+        self.p_z = *p_z;
+        self.po2 = *po2;
+        self.met_a = *met_a;
+        self.wk = *wk;
+        self.inputs = *inputs;
+        self.merged = *merged;
+    }
+}
+
 impl Clone for State {
     fn clone(&self) -> Self {
         let mut s = State::default();

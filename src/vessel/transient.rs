@@ -232,10 +232,17 @@ impl Vessel {
 
     /// One internal step of length `dt` to boundary pressures `bc` (at the step's end), in
     /// the vessel's workspace; a regular step, or with `merge` a short one, merged into
-    /// the history (module docs).
-    pub(super) fn substep(&mut self, dt: f64, bc: &Inputs, merge: bool) -> Result<(), VesselError> {
+    /// the history (module docs). `before` says what becomes of the state before it. On
+    /// error the state (and the backup) are as before the call.
+    pub(super) fn substep(
+        &mut self,
+        dt: f64,
+        bc: &Inputs,
+        merge: bool,
+        before: Before,
+    ) -> Result<(), VesselError> {
         let mut work = self.take_work();
-        let result = self.substep_in(dt, bc, merge, &mut work);
+        let result = self.substep_in(dt, bc, merge, before, &mut work);
         self.work = Some(work);
         result
     }
@@ -251,6 +258,7 @@ impl Vessel {
         dt: f64,
         bc: &Inputs,
         merge: bool,
+        before: Before,
         work: &mut Workspace,
     ) -> Result<(), VesselError> {
         let bdf = Bdf::new(dt, self.state.dt_prev);
@@ -275,6 +283,19 @@ impl Vessel {
             Self::linearisation_into(p, q, &work.nodes.walls, &mut work.lin);
         }
         let walls = &work.nodes.walls;
+        self.check_subcritical_of(
+            walls
+                .iter()
+                .zip(&work.pass.q)
+                .map(|(w, &q)| (w.area(), w.compliance(), q)),
+        )?;
+        // nothing fails from here on
+        if before == Before::Keep {
+            // the state before goes to the backup whole; the new one is built in the
+            // backup's old memory from what the in-place update below keeps of it
+            std::mem::swap(&mut self.state, &mut self.backup);
+            self.state.keep_from(&self.backup, merge);
+        }
         let st = &mut self.state;
         // in place, into the vectors' memory (the workspace takes the old ones)
         let fill = |v: &mut Vec<f64>, f: fn(&WallState) -> f64| {
@@ -312,7 +333,7 @@ impl Vessel {
         std::mem::swap(&mut st.sliding, &mut work.nodes.sliding);
         std::mem::swap(&mut st.a_rate, &mut work.nodes.rates);
         self.advance_tissue(dt, bc);
-        self.check_subcritical()
+        Ok(())
     }
 
     /// The tissue compartment's PO₂ by one backward-Euler step of `dt` with the bed's
@@ -418,6 +439,18 @@ impl Vessel {
     pub(super) fn is_short(&self, dt: f64) -> bool {
         self.state.dt_prev.is_some() && self.merge_fraction(dt) < SHORT_RATIO
     }
+}
+
+/// What an internal step does with the state before it ([`Vessel::substep`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Before {
+    /// Keep it in the vessel's backup (the first internal step of a step, which a failure
+    /// or [`Vessel::undo_step`] takes back): the new state is built in the backup's
+    /// memory, and only what the update keeps of the old one is copied.
+    Keep,
+    /// Reuse its memory (the backup already holds the step's start, or the caller keeps
+    /// its own copy).
+    Recycle,
 }
 
 /// Tiny steps, with the time merged before them since the last regular step, are shorter
