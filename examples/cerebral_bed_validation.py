@@ -30,7 +30,7 @@ import sys
 import time
 
 import numpy as np
-from fmpy import extract, simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "examples"))
@@ -42,7 +42,8 @@ P_VC = 0.0059 * 329.78  # the loop's vena-caval pressure at its start [mmHg]
 MAP_REST = 0.6913 * 133.338
 FALLS, RISES = (70.0, 60.0), (110.0, 130.0, 150.0)
 # the mechanisms in turn (the bed's FMU parameters, and whether the sympathetic input
-# follows the whole-body surge rule); shear: not in the bed
+# follows the whole-body surge rule); shear only in a bed that carries it (the shipped
+# one does not: `mechanism_rows`)
 OFF = {"sympathetic_signal": False}
 ROWS = [
     ("myogenic", {**OFF, "metabolic": False, "co2": False, "icp_compartment": False, "icp_fixed": 0.0}, False),
@@ -52,6 +53,18 @@ ROWS = [
     ("+ sympathetic", {"metabolic": True, "co2": True, "icp_compartment": True}, True),
 ]
 PEOPLE = {"fall": (1.47, 0.71), "rise": (0.37, 0.38)}
+
+
+def mechanism_rows(unzipped):
+    """ROWS for the bed in `unzipped`: with a `shear` switch (a bed whose generations
+    carry the shear signal, `cerebral_bed_network --shear`), the myogenic row without it,
+    then "+ shear" and every later row with it, in the issue's order."""
+    names = {v.name for v in read_model_description(unzipped).modelVariables}
+    if "shear" not in names:
+        return ROWS
+    (name, values, rule), rest = ROWS[0], ROWS[1:]
+    return ([(name, {**values, "shear": False}, rule), ("+ shear", {**values, "shear": True}, rule)]
+            + [(n, {**v, "shear": True}, r) for n, v, r in rest])
 
 
 def start(unzipped, map_mmhg, names, values=None):
@@ -111,7 +124,7 @@ def main(with_ari=True, fmu=BED_FMU):
     unzipped = extract(str(fmu))
     maps = np.arange(50.0, 161.0, 5.0)
     rows, curves, cuffs = [], {}, {}
-    for name, values, rule in ROWS:
+    for name, values, rule in mechanism_rows(unzipped):
         t0 = time.perf_counter()
         cbf = np.array([steady(unzipped, m, values, rule=rule)[0] for m in maps])
         q90 = cbf[maps == 90.0][0]

@@ -580,3 +580,60 @@ fn each_segment_publishes_its_parameters_and_signal_constants_as_the_file_would_
     assert_eq!(tuned, out);
     assert_ne!(tuned, fmu_outputs(92.177, &[], &["cbf", "pial.d_mean"]));
 }
+
+/// The shipped bed with the fitted shear signal (`presets/signals/shear_bryan_2001.ssv`)
+/// on every generation, as `cerebral_bed_network --shear` writes it (unsized here).
+fn with_shear() -> String {
+    shipped().replace(
+        "    co2: {",
+        "    shear: {pathway: pkc, K: 1.6064382290183812, n: 2, gain: 1}\n    co2: {",
+    )
+}
+
+/// The steady CBF [m³/s] at MAP 90 mmHg of the network `text` with `values` set (SI).
+fn cbf_of(text: &str, values: &[(&str, f64)]) -> f64 {
+    let mut m = NetworkModel::from_text(text).unwrap();
+    let iface = m.interface();
+    let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
+    let mut writes = vec![(var("p_arterial"), 90.0 * MMHG)];
+    for &(name, x) in values {
+        writes.push((var(name), x));
+    }
+    m.set(&writes, false).unwrap();
+    m.build(0.0).unwrap();
+    let mut out = Vec::new();
+    m.get(&[var("cbf")], &mut out);
+    out[0] * Unit::Flow.si_per_cgs()
+}
+
+#[test]
+fn the_shear_switch_takes_the_signal_out_and_the_shipped_bed_has_none() {
+    let shipped_iface = NetworkModel::from_text(&shipped()).unwrap().interface();
+    assert!(!shipped_iface.vars.iter().any(|v| v.name == "shear"));
+    let text = with_shear();
+    let iface = NetworkModel::from_text(&text).unwrap().interface();
+    let switch = iface
+        .vars
+        .iter()
+        .find(|v| v.name == "shear")
+        .expect("the switch");
+    assert_eq!(switch.start, Some(1.0));
+    assert_eq!(text.matches("shear: {").count(), 3);
+    // off, the bed is the shipped one to the bit; on, the fitted constrictor (PKC)
+    // narrows the flowing bed
+    let off = cbf_of(&text, &[("shear", 0.0)]);
+    assert_eq!(off, cbf_of(&shipped(), &[]));
+    let on = cbf_of(&text, &[]);
+    assert!(on < 0.99 * off, "{on} against {off}");
+    // the candidate `cerebral_bed_network --shear` wrote (model card §7h) carries the
+    // same signal on its three generations and publishes the switch
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/networks/candidates/cerebral_bed_shear.yaml"
+    );
+    let candidate = std::fs::read_to_string(path).expect("the shear candidate");
+    let line = "    shear: {pathway: pkc, K: 1.6064382290183812e0, n: 2e0, gain: 1e0}";
+    assert_eq!(candidate.matches(line).count(), 3, "{line}");
+    let iface = NetworkModel::from_text(&candidate).unwrap().interface();
+    assert!(iface.vars.iter().any(|v| v.name == "shear"));
+}

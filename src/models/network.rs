@@ -176,6 +176,7 @@ fn reports(b: &crate::network::bed::BedSignals, port: Port) -> bool {
 /// A signal the network can switch off in all its segments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Signal {
+    Shear,
     Metabolic,
     Co2,
     Sympathetic,
@@ -494,6 +495,12 @@ fn layout(net: &Network, text: &str) -> Result<Layout, String> {
     }
     let signals = Signals::default();
     for (name, on, role, what) in [
+        (
+            "shear",
+            net.segments.iter().any(|s| s.signals.shear.enabled),
+            Role::Switch(Signal::Shear),
+            "the segments' shear signals (off: none of them acts)",
+        ),
         (
             "metabolic",
             net.segments.iter().any(|s| s.signals.metabolic.enabled),
@@ -950,7 +957,8 @@ impl NetworkModel {
             self.value_where(|r| *r == Role::Switch(signal))
                 .is_some_and(|x| x == 0.0)
         };
-        let (metabolic, co2) = (off(Signal::Metabolic), off(Signal::Co2));
+        let (shear, metabolic, co2) =
+            (off(Signal::Shear), off(Signal::Metabolic), off(Signal::Co2));
         let sympathetic = off(Signal::Sympathetic);
         for (key, role) in self.layout.roles.iter().enumerate() {
             if let Role::Tunable(k, j) = *role {
@@ -958,6 +966,7 @@ impl NetworkModel {
             }
         }
         for s in &mut net.segments {
+            s.signals.shear.enabled &= !shear;
             s.signals.metabolic.enabled &= !metabolic;
             s.signals.co2.enabled &= !co2;
             s.signals.sympathetic.enabled &= !sympathetic;

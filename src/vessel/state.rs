@@ -217,17 +217,30 @@ impl State {
     /// every scalar, and A, Q (a regular step moves them to step n − 1) or, for a `merge`
     /// (a short step), A and Q of step n − 1. Everything else the update overwrites.
     pub(super) fn keep_from(&mut self, old: &State, merge: bool) {
+        self.scalars_from(old);
+        if merge {
+            self.a_prev.clone_from(&old.a_prev);
+            self.q_prev.clone_from(&old.q_prev);
+        } else {
+            self.a.clone_from(&old.a);
+            self.q.clone_from(&old.q);
+        }
+    }
+
+    /// Every field of `old` but the per-node vectors (the destructuring names them all,
+    /// so a new field is a compile error here; a new vector goes to `clone_from` too).
+    fn scalars_from(&mut self, old: &State) {
         let State {
             time,
             p: _,
-            q,
-            a,
+            q: _,
+            a: _,
             c: _,
             r_inner: _,
             r_outer: _,
             p_ext,
-            a_prev,
-            q_prev,
+            a_prev: _,
+            q_prev: _,
             dt_prev,
             dt_next,
             p_z,
@@ -240,13 +253,6 @@ impl State {
             a_rate: _,
             merged,
         } = old;
-        if merge {
-            self.a_prev.clone_from(a_prev);
-            self.q_prev.clone_from(q_prev);
-        } else {
-            self.a.clone_from(a);
-            self.q.clone_from(q);
-        }
         self.time = *time;
         self.p_ext = *p_ext;
         self.dt_prev = *dt_prev;
@@ -268,49 +274,17 @@ impl Clone for State {
     }
 
     fn clone_from(&mut self, source: &Self) {
-        let State {
-            time,
-            p,
-            q,
-            a,
-            c,
-            r_inner,
-            r_outer,
-            p_ext,
-            a_prev,
-            q_prev,
-            dt_prev,
-            dt_next,
-            p_z,
-            po2,
-            met_a,
-            wk,
-            inputs,
-            xi,
-            sliding,
-            a_rate,
-            merged,
-        } = source;
-        self.time = *time;
-        self.p.clone_from(p);
-        self.q.clone_from(q);
-        self.a.clone_from(a);
-        self.c.clone_from(c);
-        self.r_inner.clone_from(r_inner);
-        self.r_outer.clone_from(r_outer);
-        self.p_ext = *p_ext;
-        self.a_prev.clone_from(a_prev);
-        self.q_prev.clone_from(q_prev);
-        self.dt_prev = *dt_prev;
-        self.dt_next = *dt_next;
-        self.p_z = *p_z;
-        self.po2 = *po2;
-        self.met_a = *met_a;
-        self.wk = *wk;
-        self.inputs = *inputs;
-        self.xi.clone_from(xi);
-        self.sliding.clone_from(sliding);
-        self.a_rate.clone_from(a_rate);
-        self.merged = *merged;
+        self.scalars_from(source);
+        self.p.clone_from(&source.p);
+        self.q.clone_from(&source.q);
+        self.a.clone_from(&source.a);
+        self.c.clone_from(&source.c);
+        self.r_inner.clone_from(&source.r_inner);
+        self.r_outer.clone_from(&source.r_outer);
+        self.a_prev.clone_from(&source.a_prev);
+        self.q_prev.clone_from(&source.q_prev);
+        self.xi.clone_from(&source.xi);
+        self.sliding.clone_from(&source.sliding);
+        self.a_rate.clone_from(&source.a_rate);
     }
 }
