@@ -109,15 +109,20 @@ fn windows_host(dir: &Path) -> Option<(PathBuf, PathBuf)> {
     Some((wine, exe))
 }
 
+/// One wine prefix for the tests (about 700 MB), used by one run at a time: a prefix per
+/// test, created at once, doubled the disk this file takes (a CI machine ran out).
+static WINE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Runs the Windows host under wine on `unpacked` with `args`; (success, stdout).
 fn run_under_wine(wine: &Path, exe: &Path, unpacked: &Path, args: &[&str]) -> (bool, String) {
+    let _one_at_a_time = WINE.lock().unwrap_or_else(|e| e.into_inner());
     let out = Command::new(wine)
         .arg(exe)
         .arg(unpacked)
         .args(args)
         .env(
             "WINEPREFIX",
-            exe.parent().expect("work folder").join("wineprefix"),
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join("wineprefix"),
         )
         .env("WINEDEBUG", "-all")
         .output()
