@@ -431,7 +431,12 @@ fn hypoxia_and_hypercapnia_dilate_the_bed_and_the_switches_take_the_signals_out(
 
 /// The FMU's steady outputs `names` at MAP `map` [mmHg] with `values` set (SI).
 fn fmu_outputs(map: f64, values: &[(&str, f64)], names: &[&str]) -> Vec<f64> {
-    let mut m = NetworkModel::from_text(&shipped()).unwrap();
+    outputs_of(&shipped(), map, values, names)
+}
+
+/// [`fmu_outputs`] of the network `text`.
+fn outputs_of(text: &str, map: f64, values: &[(&str, f64)], names: &[&str]) -> Vec<f64> {
+    let mut m = NetworkModel::from_text(text).unwrap();
     let iface = m.interface();
     let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
     let mut writes = vec![(var("p_arterial"), map * MMHG)];
@@ -592,18 +597,7 @@ fn with_shear() -> String {
 
 /// The steady CBF [m³/s] at MAP 90 mmHg of the network `text` with `values` set (SI).
 fn cbf_of(text: &str, values: &[(&str, f64)]) -> f64 {
-    let mut m = NetworkModel::from_text(text).unwrap();
-    let iface = m.interface();
-    let var = |name: &str| iface.vars.iter().find(|v| v.name == name).unwrap();
-    let mut writes = vec![(var("p_arterial"), 90.0 * MMHG)];
-    for &(name, x) in values {
-        writes.push((var(name), x));
-    }
-    m.set(&writes, false).unwrap();
-    m.build(0.0).unwrap();
-    let mut out = Vec::new();
-    m.get(&[var("cbf")], &mut out);
-    out[0] * Unit::Flow.si_per_cgs()
+    outputs_of(text, 90.0, values, &["cbf"])[0] * Unit::Flow.si_per_cgs()
 }
 
 #[test]
